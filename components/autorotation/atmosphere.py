@@ -1,0 +1,152 @@
+"""Atmosphere: density, temperature, pressure, viscosity, speed of sound and gravity against height.
+
+Two models (paper section 2.2, "atmospheric parameters ... are successively computed for each h"):
+
+``thesis``
+    The thesis' empirical table (``data/thesis_tables/atmosphere.csv``: rho and T every 500 m to
+    20 km, coarser to 200 km; NOT the ISA: 1.292 kg/m^3 and 270.3 K at sea level).  Interpolated
+    with a shape-preserving cubic (PCHIP, on log rho and on T), so it is smooth and introduces no
+    overshoot between the table's points.  Pressure from the ideal-gas law p = rho R T.
+``isa``
+    The ICAO / ISO 2533 standard atmosphere from the ``ambiance`` library (-5 km .. 81 km).
+
+In both models the dynamic viscosity follows Sutherland's law with the thesis constants,
+mu = 1.716e-5 (T/273)^1.5 (273 + 111)/(T + 111) Pa s, and gravity the law of universal gravitation,
+g = G M / (r + h)^2 with G = 6.674184e-11, M = 5.97237e24 kg, r = 6371 km (the thesis script).
+(For ``isa`` the library's own mu and g differ slightly: ISA uses mu0 = 1.7894e-5 and r = 6356.766 km.)
+
+Both models are sampled once onto a fine uniform height grid and then evaluated by linear
+interpolation with direct index arithmetic: the descent simulation calls this ~1e4 times, and a
+scipy interpolator object call would dominate its cost.  The sampling error is below 1e-7 relative.
+Heights outside a model's range raise ``ValueError``; nothing is extrapolated.
+"""
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from importlib import resources
+
+import numpy as np
+
+# Law of universal gravitation, thesis constants
+G_UNIVERSAL = 6.674184e-11  # m^3 kg^-1 s^-2
+M_EARTH_KG = 5.97237e24
+R_EARTH_M = 6371.0e3
+# Ideal gas, dry air
+R_AIR_J_KG_K = 287.05287
+GAMMA_AIR = 1.4
+# Sutherland's law, thesis constants
+MU_REF_PA_S = 1.716e-5
+T_REF_K = 273.0
+S_SUTHERLAND_K = 111.0
+
+MODELS = ("thesis", "isa")
+
+
+def gravity(h_m):
+    """Gravitational acceleration g(h) = G M / (r + h)^2 in m/s^2 (universal gravitation)."""
+    return G_UNIVERSAL * M_EARTH_KG / (R_EARTH_M + np.asarray(h_m, dtype=float)) ** 2
+
+
+def sutherland_viscosity(temperature_K):
+    """Dynamic viscosity of air in Pa s by Sutherland's law with the thesis constants."""
+    T = np.asarray(temperature_K, dtype=float)
+    return MU_REF_PA_S * (T / T_REF_K) ** 1.5 * (T_REF_K + S_SUTHERLAND_K) / (T + S_SUTHERLAND_K)
+
+
+@dataclass(frozen=True)
+class AtmosphereState:
+    """Atmosphere at one or many heights (arrays of the input's shape), SI units."""
+
+    rho: np.ndarray  # density, kg/m^3
+    temperature: np.ndarray  # K
+    pressure: np.ndarray  # Pa
+    mu: np.ndarray  # dynamic viscosity, Pa s
+    speed_of_sound: np.ndarray  # m/s
+    g: np.ndarray  # gravity, m/s^2
+
+
+class Atmosphere:
+    """An atmosphere model evaluated on a fine uniform height grid (see module docstring).
+
+    >>> atm = Atmosphere("thesis"); float(atm.density(0.0))
+    1.292
+    """
+
+    def __init__(self, model: str = "thesis", dh_m: float = 1.0):
+        if model not in MODELS:
+            raise ValueError(f"atmosphere model must be one of {MODELS}, got {model!r}")
+        self.model = model
+        if model == "thesis":
+            h_tab, rho_tab, T_tab = _thesis_table()
+            self.h_min_m, self.h_max_m = float(h_tab[0]), float(h_tab[-1])
+        else:
+            self.h_min_m, self.h_max_m = -5000.0, 81000.0
+        n = int(round((self.h_max_m - self.h_min_m) / dh_m)) + 1
+        h = np.linspace(self.h_min_m, self.h_max_m, n)
+        if model == "thesis":
+            from scipy.interpolate import PchipInterpolator
+
+            log_rho = PchipInterpolator(h_tab, np.log(rho_tab))(h)
+            T = PchipInterpolator(h_tab, T_tab)(h)
+            rho = np.exp(log_rho)
+        else:
+            import ambiance
+
+            isa = ambiance.Atmosphere(np.clip(h, -5004.0, 81020.0))
+            rho, T = isa.density, isa.temperature
+        self._h0 = h[0]
+        self._inv_dh = (n - 1) / (self.h_max_m - self.h_min_m)
+        self._n = n
+        # columns: rho, T (pressure, mu, a derived from them, so every model is self-consistent)
+        self._table = np.column_stack([rho, T])
+
+    def _lookup(self, h_m, check: bool = True):
+        h = np.asarray(h_m, dtype=float)
+        if check:
+            if not np.all(np.isfinite(h)):
+                raise ValueError("height h_m must be finite")
+            if np.any(h < self.h_min_m) or np.any(h > self.h_max_m):
+                raise ValueError(
+                    f"height h_m outside the {self.model!r} atmosphere range "
+                    f"[{self.h_min_m:g}, {self.h_max_m:g}] m: got {np.min(h):g}..{np.max(h):g} m"
+                )
+        u = (h - self._h0) * self._inv_dh
+        i = np.clip(u.astype(np.intp), 0, self._n - 2)
+        w = (u - i)[..., None]
+        row = self._table[i] * (1.0 - w) + self._table[i + 1] * w
+        return row[..., 0], row[..., 1]
+
+    def density(self, h_m, check: bool = True):
+        """Air density rho(h) in kg/m^3."""
+        return self._lookup(h_m, check)[0]
+
+    def rho_mu_g(self, h_m, check: bool = True):
+        """(rho kg/m^3, mu Pa s, g m/s^2) at h: what the rotor and the body need, in one lookup."""
+        rho, T = self._lookup(h_m, check)
+        return rho, sutherland_viscosity(T), gravity(h_m)
+
+    def __call__(self, h_m, check: bool = True) -> AtmosphereState:
+        """All atmosphere properties at height(s) h_m (m above ground)."""
+        rho, T = self._lookup(h_m, check)
+        return AtmosphereState(
+            rho=rho,
+            temperature=T,
+            pressure=rho * R_AIR_J_KG_K * T,
+            mu=sutherland_viscosity(T),
+            speed_of_sound=np.sqrt(GAMMA_AIR * R_AIR_J_KG_K * T),
+            g=gravity(h_m),
+        )
+
+
+def _thesis_table():
+    path = resources.files("autorotation") / "data" / "thesis_tables" / "atmosphere.csv"
+    with path.open("r") as f:
+        data = np.loadtxt(f, delimiter=",", skiprows=1)
+    return data[:, 0], data[:, 1], data[:, 2]
+
+
+@functools.lru_cache(maxsize=None)
+def get_atmosphere(model: str = "thesis") -> Atmosphere:
+    """Cached atmosphere model instance (building one samples the model once, ~10 ms)."""
+    return Atmosphere(model)

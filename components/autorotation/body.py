@@ -1,0 +1,115 @@
+"""Rocket first stage as a body in vertical flight, and the thesis mass model (paper eqs. 13-18).
+
+Stage drag (eq. 14): D_stage = 1/2 rho Cd_stage v|v| A_base, acting against the motion (the paper
+prints ||v|| where v^2 is meant).  A_base = pi D^2/4.  Cd_stage(L/D) is the axial drag coefficient of
+a flat-ended cylinder from CFD (paper ref. [13], ``data/thesis_tables/cylinder_axial_cd.csv``,
+L/D 0..4.4, Cd 1.175 -> 0.819), interpolated linearly.  The Baltasar stage has L/D = 3/0.133 = 22.6,
+far beyond the table: we hold the last value (0.819), as the thesis script's interpolation did.
+Physically a long cylinder's axial Cd keeps falling slowly as the base and forebody pressure drags
+settle (Hoerner, Fluid-Dynamic Drag, ch. 3) while skin friction adds ~0.02-0.04 at L/D ~ 20, so
+the held value is a fair, documented approximation.  It matters little: the stage drag is under
+2 % of the weight at 30 m/s.
+
+Vertical dynamics (eq. 16): a_v = (T + D_stage)/m - g, positive upwards (a deceleration of the
+descent); the state is h (m, above ground) and v (m/s, descent speed, positive down), so
+dh/dt = -v and dv/dt = -a_v.  Eqs. 17-18 are the thesis' explicit-Euler update of these ODEs; we
+integrate them with an adaptive Runge-Kutta method instead (:mod:`autorotation.descent`).
+
+Mass model (thesis script, after paper ref. [8]):
+    blades       m_rot     = N_b 0.4 R^2.6  kg
+    control      m_control = 2.75 R^1.8     kg
+    total        m         = m_stage + m_rot + m_control
+    inertia      I_rotor   = (c^2 + 4 R^2) m_rot / 12  kg m^2  (thin rectangular plates about the shaft)
+"""
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from importlib import resources
+
+import numpy as np
+
+# Baltasar first stage (RED), thesis inputs
+STAGE_MASS_KG = 19.0
+STAGE_LENGTH_M = 3.0
+STAGE_DIAMETER_M = 0.133
+
+
+def blade_mass(nb, radius_m):
+    """Mass of the blades m_rot = N_b 0.4 R^2.6 in kg (thesis)."""
+    return np.asarray(nb, dtype=float) * 0.4 * np.asarray(radius_m, dtype=float) ** 2.6
+
+
+def control_mass(radius_m):
+    """Mass of the control system m_control = 2.75 R^1.8 in kg (thesis)."""
+    return 2.75 * np.asarray(radius_m, dtype=float) ** 1.8
+
+
+def recovery_mass(nb, radius_m):
+    """Recovery-system mass m_recovery = m_rot + m_control in kg."""
+    return blade_mass(nb, radius_m) + control_mass(radius_m)
+
+
+def rotor_inertia(nb, radius_m, chord_m):
+    """Rotor inertia about the shaft, thin rectangular plates: (c^2 + 4 R^2) m_rot / 12, kg m^2."""
+    R = np.asarray(radius_m, dtype=float)
+    c = np.asarray(chord_m, dtype=float)
+    return (c * c + 4.0 * R * R) * blade_mass(nb, R) / 12.0
+
+
+@functools.lru_cache(maxsize=None)
+def _cylinder_table():
+    path = resources.files("autorotation") / "data" / "thesis_tables" / "cylinder_axial_cd.csv"
+    with path.open("r") as f:
+        data = np.loadtxt(f, delimiter=",", skiprows=1)
+    return data[:, 0], data[:, 1]
+
+
+def cylinder_axial_cd(aspect_ratio):
+    """Axial drag coefficient of a flat-ended cylinder at L/D (CFD, paper ref. [13]).
+
+    Linear interpolation in the table; beyond L/D = 4.4 the last value is held (module docstring).
+    """
+    ar = np.asarray(aspect_ratio, dtype=float)
+    if not np.all(np.isfinite(ar)) or np.any(ar < 0):
+        raise ValueError(f"aspect_ratio (L/D) must be finite and >= 0, got {aspect_ratio}")
+    x, cd = _cylinder_table()
+    return np.interp(ar, x, cd)
+
+
+@dataclass(frozen=True)
+class Stage:
+    """The rocket stage: a cylinder of ``length_m`` x ``diameter_m`` with mass ``mass_kg``."""
+
+    mass_kg: float = STAGE_MASS_KG
+    length_m: float = STAGE_LENGTH_M
+    diameter_m: float = STAGE_DIAMETER_M
+
+    def __post_init__(self):
+        for name in ("mass_kg", "length_m", "diameter_m"):
+            val = getattr(self, name)
+            if not (isinstance(val, (int, float, np.floating, np.integer)) and np.isfinite(val) and val > 0):
+                raise ValueError(f"stage {name} must be a finite number > 0, got {val!r}")
+
+    @property
+    def base_area_m2(self) -> float:
+        return float(np.pi * self.diameter_m ** 2 / 4.0)
+
+    @property
+    def cd(self) -> float:
+        return float(cylinder_axial_cd(self.length_m / self.diameter_m))
+
+    @property
+    def drag_area_m2(self) -> float:
+        """Cd_stage A_base in m^2."""
+        return self.cd * self.base_area_m2
+
+
+def stage_drag(rho, v, drag_area_m2):
+    """Stage drag D_stage = 1/2 rho Cd A v|v| in N (eq. 14), positive upward for a descent v > 0."""
+    return 0.5 * rho * drag_area_m2 * v * np.abs(v)
+
+
+def vertical_acceleration(thrust_N, drag_N, mass_kg, g):
+    """a_v = (T + D_stage)/m - g in m/s^2, positive upward (eq. 16)."""
+    return (thrust_N + drag_N) / mass_kg - g

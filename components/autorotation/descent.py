@@ -1,0 +1,405 @@
+"""The descent scenario and its fast in-process simulation (paper sections 2.2 and 3.1).
+
+Scenario: free fall from apogee h0 (default 3000 m, at rest) for t_deploy = 3.09 s with the rotor
+stowed; instant deployment with omega = 0; autorotative descent; optionally a collective flare
+(theta switches to theta_flare once h < h_flare, paper section 3.4.1); touchdown at h = 0.
+
+State y = (h m, v m/s, omega rad/s) with
+    dh/dt = -v,   dv/dt = -a_v = g - (T + D_stage)/m,   d omega/dt = Q / I_rotor   (eqs. 16, 19)
+(T = Q = 0 and omega frozen before deployment).  :func:`simulate_descent` integrates it with
+scipy ``solve_ivp`` (adaptive Runge-Kutta, tolerance a parameter), one segment per phase, with
+events for the flare height and touchdown located by the solver's root finder, so the
+discontinuities of the scenario are hit exactly.  :func:`simulate_batch` runs many designs at once
+through the very same rate function (module docstring of that function).  :func:`simulate_fixed_step`
+steps the same rates with the thesis' explicit scheme (eqs. 17-18, 20) at a fixed dt, for
+comparison.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .atmosphere import get_atmosphere, MODELS as ATMOSPHERE_MODELS
+from .body import Stage, stage_drag, vertical_acceleration
+from .inflow import check_inflow_model
+from .rotor import Rotor, RotorGeometry, check_theta
+
+G0 = 9.80665  # m/s^2, standard gravity for g-load figures (the paper's "g's")
+
+
+@dataclass(frozen=True)
+class Design:
+    """Rotor design variables (paper table 1 defaults: the GA optimum) and BET discretisation."""
+
+    nb: int = 4
+    radius_m: float = 1.9213
+    chord_m: float = 0.0926
+    theta_rad: float = math.radians(-2.8123)
+    root_cutout_m: float = 0.1
+    n_sections: int = 20
+
+    @classmethod
+    def from_deg(cls, theta_deg: float = -2.8123, **kw) -> "Design":
+        return cls(theta_rad=math.radians(theta_deg), **kw)
+
+    @property
+    def theta_deg(self) -> float:
+        return math.degrees(self.theta_rad)
+
+    def geometry(self) -> RotorGeometry:
+        check_theta(self.theta_rad, "theta")
+        return RotorGeometry.create(self.nb, self.radius_m, self.chord_m, self.root_cutout_m,
+                                    self.n_sections)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """Descent scenario: start state, deployment, optional flare, models (SI units)."""
+
+    h0_m: float = 3000.0
+    v0_m_s: float = 0.0
+    t_deploy_s: float = 3.09
+    flare_height_m: float | None = None
+    flare_theta_rad: float = 0.0
+    inflow: str = "paper"
+    atmosphere: str = "thesis"
+    stage: Stage = field(default_factory=Stage)
+
+    def validate(self) -> "Scenario":
+        if self.atmosphere not in ATMOSPHERE_MODELS:
+            raise ValueError(f"atmosphere must be one of {ATMOSPHERE_MODELS}, got {self.atmosphere!r}")
+        check_inflow_model(self.inflow)
+        atm = get_atmosphere(self.atmosphere)
+        for name in ("h0_m", "v0_m_s", "t_deploy_s", "flare_theta_rad"):
+            if not np.isfinite(getattr(self, name)):
+                raise ValueError(f"{name} must be finite, got {getattr(self, name)!r}")
+        if not (0.0 < self.h0_m <= atm.h_max_m):
+            raise ValueError(f"h0_m must lie in (0, {atm.h_max_m:g}] m for the {self.atmosphere!r} "
+                             f"atmosphere, got {self.h0_m!r}")
+        if self.t_deploy_s < 0:
+            raise ValueError(f"t_deploy_s must be >= 0 s, got {self.t_deploy_s!r}")
+        if abs(self.v0_m_s) > 500:
+            raise ValueError(f"v0_m_s must lie in [-500, 500] m/s, got {self.v0_m_s!r}")
+        if self.flare_height_m is not None:
+            if not (np.isfinite(self.flare_height_m) and 0 < self.flare_height_m < self.h0_m):
+                raise ValueError(f"flare_height_m must lie in (0, h0_m) m, got {self.flare_height_m!r}")
+            check_theta(self.flare_theta_rad, "flare_theta")
+        return self
+
+    def with_flare(self, height_m: float = 20.0, theta_rad: float = 0.0) -> "Scenario":
+        return replace(self, flare_height_m=height_m, flare_theta_rad=theta_rad)
+
+
+class DescentModel:
+    """Design + scenario bound to the physics: the rate function and the output evaluation.
+
+    Design arrays of shape (N,) give N rotors at once (batch mode); scalars give one.
+    """
+
+    def __init__(self, geometry: RotorGeometry, scenario: Scenario):
+        self.scenario = scenario.validate()
+        self.rotor = Rotor(geometry, scenario.inflow)
+        self.atmosphere = get_atmosphere(scenario.atmosphere)
+        st = scenario.stage
+        self.mass_kg = st.mass_kg + geometry.recovery_mass_kg
+        self.drag_area_m2 = st.drag_area_m2
+
+    def rates(self, h, v, omega, theta, deployed: bool):
+        """(dh/dt, dv/dt, d omega/dt) at state (h, v, omega) with pitch theta (arrays broadcast)."""
+        rho, mu, g = self.atmosphere.rho_mu_g(np.maximum(h, 0.0), check=False)
+        drag = stage_drag(rho, v, self.drag_area_m2)
+        if deployed:
+            T, Q, _, _ = self.rotor.loads(v, omega, theta, rho, mu, self.mass_kg * g)
+            domega = Q / self.rotor.inertia
+        else:
+            T = 0.0
+            domega = np.zeros_like(v * omega)
+        a_v = vertical_acceleration(T, drag, self.mass_kg, g)
+        return -v, -a_v, domega
+
+    def outputs(self, t, h, v, omega, theta, deployed):
+        """All output channels at samples (arrays of equal shape), as a dict of arrays."""
+        rho, mu, g = self.atmosphere.rho_mu_g(np.maximum(h, 0.0), check=False)
+        drag = stage_drag(rho, v, self.drag_area_m2)
+        perf = self.rotor.performance(v, omega, theta, rho, mu, self.mass_kg * g)
+        on = np.asarray(deployed, dtype=bool)
+        keep = lambda a: np.where(on, a, 0.0)
+        T, Q = keep(perf["thrust"]), keep(perf["torque"])
+        a_v = vertical_acceleration(T, drag, self.mass_kg, g)
+        return dict(
+            t=t, h=h, v=v, a_v=a_v, g_load=a_v / G0, omega=omega, a_ang=Q / self.rotor.inertia,
+            thrust=T, torque=Q, v_i=keep(perf["v_i"]), U_P=np.where(on, perf["U_P"], v),
+            CdR=keep(perf["CdR"]), lambda_axial=keep(perf["lambda_axial"]),
+            stalled_fraction=np.where(on, perf["stalled_fraction"], 1.0),
+            theta=theta, rho=rho, mu=mu, g=g, stage_drag=drag,
+            deployed=on.astype(float),
+        )
+
+
+@dataclass
+class DescentResult:
+    """Time series (``table``: dict of equal-length arrays, SI units) and ``summary`` of a descent."""
+
+    table: dict
+    summary: dict
+    design: Design
+    scenario: Scenario
+
+    def to_csv(self, path):
+        cols = list(self.table)
+        data = np.column_stack([self.table[c] for c in cols])
+        np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.9g")
+
+    def plot(self, path=None):
+        """The paper's four panels (figs. 13-16): v, a_v, omega, a_ang against t."""
+        from .plotting import plot_descent
+
+        return plot_descent(self, path)
+
+
+def _peaks(t, y, min_prominence):
+    from scipy.signal import find_peaks
+
+    idx, _ = find_peaks(y, prominence=min_prominence)
+    return [(float(t[i]), float(y[i])) for i in idx]
+
+
+def summarise(table: dict, mass_kg: float, t_deploy: float, flare_t: float | None) -> dict:
+    """Summary figures of a descent table (the fields of ``--json``)."""
+    t, dep = table["t"], table["deployed"] > 0
+    i_dep = int(np.argmax(dep)) if dep.any() else len(t) - 1
+    pre_flare = dep & (t <= (flare_t if flare_t is not None else np.inf))
+    cdr = table["CdR"][pre_flare] if pre_flare.any() else np.array([0.0])
+    av, aang = table["a_v"], table["a_ang"]
+    return dict(
+        deploy_time_s=float(t[i_dep]),
+        deploy_height_m=float(table["h"][i_dep]),
+        deploy_speed_m_s=float(table["v"][i_dep]),
+        touchdown_time_s=float(t[-1]),
+        touchdown_speed_m_s=float(table["v"][-1]),
+        max_decel_m_s2=float(np.max(av)),
+        max_g=float(np.max(av) / G0),
+        omega_touchdown_rad_s=float(table["omega"][-1]),
+        max_a_ang_rad_s2=float(np.max(aang)),
+        cdr_max=float(np.max(cdr)),
+        cdr_final=float(cdr[-1]),
+        total_mass_kg=float(mass_kg),
+        flare_start_time_s=None if flare_t is None else float(flare_t),
+        a_v_peaks=_peaks(t[dep], av[dep], 0.5),
+        a_ang_peaks=_peaks(t[dep], aang[dep], 0.5),
+    )
+
+
+def _check_tolerance(rtol):
+    if not (np.isfinite(rtol) and 1e-12 <= rtol <= 1e-1):
+        raise ValueError(f"rtol must lie in [1e-12, 0.1], got {rtol!r}")
+
+
+def simulate_descent(design: Design = Design(), scenario: Scenario = Scenario(), rtol: float = 1e-6,
+                     method: str = "RK45", output_dt: float = 0.05,
+                     theta_schedule=None) -> DescentResult:
+    """Simulate one descent (module docstring) and return its table and summary.
+
+    rtol: relative tolerance of ``solve_ivp`` (atol = rtol in m, m/s, rad/s).  output_dt: spacing
+    of the output table in s (the solver's dense output is sampled there; events are included
+    exactly).  theta_schedule: optional callable theta(t, h) in rad overriding the collective
+    pitch after deployment (used to replay an optimal flare); it must be smooth between events.
+    """
+    _check_tolerance(rtol)
+    if not (np.isfinite(output_dt) and output_dt > 0):
+        raise ValueError(f"output_dt must be > 0 s, got {output_dt!r}")
+    geom = design.geometry()
+    model = DescentModel(geom, scenario)
+    sc = model.scenario
+    atol = rtol
+
+    def rhs_factory(theta, deployed):
+        if theta_schedule is not None and deployed:
+            def rhs(t, y):
+                return model.rates(y[0], y[1], y[2], theta_schedule(t, y[0]), True)
+        else:
+            def rhs(t, y):
+                return model.rates(y[0], y[1], y[2], theta, deployed)
+        return rhs
+
+    def touchdown(t, y):
+        return y[0]
+    touchdown.terminal, touchdown.direction = True, -1
+
+    segments = []  # (sol, t0, t1, theta, deployed)
+    y = np.array([sc.h0_m, sc.v0_m_s, 0.0])
+    t = 0.0
+    landed = False
+    flare_t = None
+    # phase 1: free fall
+    if sc.t_deploy_s > 0:
+        sol = solve_ivp(rhs_factory(design.theta_rad, False), (0.0, sc.t_deploy_s), y, method=method,
+                        rtol=rtol, atol=atol, events=[touchdown], dense_output=True)
+        segments.append((sol, 0.0, sol.t[-1], design.theta_rad, False))
+        landed = sol.status == 1
+        t, y = sol.t[-1], sol.y[:, -1]
+    # phase 2 (and 3): deployed, optional flare
+    theta = design.theta_rad
+    t_end = t + 1e5
+    while not landed:
+        events = [touchdown]
+        flare_pending = sc.flare_height_m is not None and flare_t is None and y[0] > sc.flare_height_m
+        if flare_pending:
+            def flare(t, y):
+                return y[0] - sc.flare_height_m
+            flare.terminal, flare.direction = True, -1
+            events.append(flare)
+        sol = solve_ivp(rhs_factory(theta, True), (t, t_end), y, method=method, rtol=rtol,
+                        atol=atol, events=events, dense_output=True)
+        if sol.status == -1:
+            raise RuntimeError(f"descent integration failed at t = {sol.t[-1]:.3f} s: {sol.message}")
+        if sol.status == 0:
+            raise RuntimeError("descent did not reach the ground within 1e5 s")
+        segments.append((sol, t, sol.t[-1], theta, True))
+        t, y = sol.t[-1], sol.y[:, -1]
+        if len(sol.t_events[0]):
+            landed = True
+        elif flare_pending and len(sol.t_events[1]):
+            flare_t = t
+            theta = sc.flare_theta_rad  # (a theta_schedule, if given, keeps control)
+
+    # output table: dense output sampled on a uniform grid, plus every segment's end points
+    cols = {k: [] for k in ("t", "h", "v", "omega", "theta", "deployed")}
+    for sol, t0, t1, th, dep in segments:
+        n = max(int(math.ceil((t1 - t0) / output_dt)), 1)
+        ts = np.linspace(t0, t1, n + 1)
+        ys = sol.sol(ts)
+        ys[:, 0], ys[:, -1] = sol.y[:, 0], sol.y[:, -1]
+        if theta_schedule is not None and dep:
+            ths = np.array([theta_schedule(tt, hh) for tt, hh in zip(ts, ys[0])])
+        else:
+            ths = np.full_like(ts, th)
+        for k, arr in (("t", ts), ("h", ys[0]), ("v", ys[1]), ("omega", ys[2]), ("theta", ths),
+                       ("deployed", np.full_like(ts, float(dep)))):
+            cols[k].append(arr)
+    c = {k: np.concatenate(v) for k, v in cols.items()}
+    c["h"][-1] = 0.0 if landed else c["h"][-1]
+    table = model.outputs(c["t"], c["h"], c["v"], c["omega"], c["theta"], c["deployed"] > 0)
+    table["theta"] = c["theta"]
+    summary = summarise(table, float(model.mass_kg), sc.t_deploy_s, flare_t)
+    summary["n_rhs_evaluations"] = int(sum(s[0].nfev for s in segments))
+    summary["inertia_kg_m2"] = float(model.rotor.inertia)
+    return DescentResult(table=table, summary=summary, design=design, scenario=sc)
+
+
+def simulate_fixed_step(design: Design = Design(), scenario: Scenario = Scenario(),
+                        dt: float = 0.01) -> dict:
+    """The same physics stepped as the thesis did: explicit update of eqs. 17-18 and 20 at fixed dt.
+
+    v <- v - a_v dt,  h <- h - v dt + a_v dt^2 / 2,  omega <- omega + (Q/I) dt, with the rates of
+    :meth:`DescentModel.rates` (without the thesis' one-step height lag).  The touchdown is
+    interpolated linearly inside the last step.  Returns the summary fields it can give.
+    """
+    if not (np.isfinite(dt) and 0 < dt <= 1.0):
+        raise ValueError(f"dt must lie in (0, 1] s, got {dt!r}")
+    model = DescentModel(design.geometry(), scenario)
+    sc = model.scenario
+    h, v, w, t = sc.h0_m, sc.v0_m_s, 0.0, 0.0
+    theta = design.theta_rad
+    n_deploy = int(round(sc.t_deploy_s / dt))
+    k = 0
+    while h > 0.0:
+        deployed = k >= n_deploy
+        if deployed and sc.flare_height_m is not None and h < sc.flare_height_m:
+            theta = sc.flare_theta_rad
+        _, dv, dw = model.rates(h, v, w, theta, deployed)
+        a_v = -float(dv)
+        h_new = h - v * dt + 0.5 * a_v * dt * dt
+        v_new = v - a_v * dt
+        if h_new <= 0.0:
+            frac = h / (h - h_new)
+            return dict(touchdown_time_s=t + frac * dt, touchdown_speed_m_s=v + frac * (v_new - v),
+                        n_steps=k + 1)
+        h, v, w, t, k = h_new, v_new, w + float(dw) * dt, t + dt, k + 1
+        if t > 1e5:
+            raise RuntimeError("fixed-step descent did not reach the ground within 1e5 s")
+    return dict(touchdown_time_s=t, touchdown_speed_m_s=v, n_steps=k)
+
+
+def simulate_batch(nb, radius_m, chord_m, theta_rad, scenario: Scenario = Scenario(),
+                   rtol: float = 1e-5, root_cutout_m: float = 0.1, n_sections: int = 20,
+                   n_samples: int = 400) -> dict:
+    """Simulate N designs at once (arrays of shape (N,) for nb, R, c, theta) through the same rates.
+
+    Free fall: one ``solve_ivp`` in time over the 3N stacked states up to t_deploy.  Deployed
+    flight: the height is the independent variable, so that every design lands at once with no
+    per-design event: with s in [1, 0] mapping h = h_end + s (h_start - h_end) over each segment
+    (deploy -> flare height -> ground), the states (t, v, omega) obey
+        dt/ds = -(h_start - h_end)/v,  dv/ds = (dv/dt)(dt/ds),  d omega/ds = (d omega/dt)(dt/ds),
+    which is valid while the stage descends (v > 0, always true in autorotation; a design whose v
+    drops below 0.2 m/s is re-run by :func:`simulate_descent` and marked in ``fallback``).
+    The maxima (max_decel) are taken over ``n_samples`` dense-output samples per segment.
+
+    Returns a dict of (N,) arrays: touchdown_speed_m_s, touchdown_time_s, deploy_height_m,
+    deploy_speed_m_s, omega_touchdown_rad_s, max_decel_m_s2, total_mass_kg, fallback (bool).
+    """
+    _check_tolerance(rtol)
+    arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float))
+                                 for a in (nb, radius_m, chord_m, theta_rad)))
+    nb_a, R, c, th = (np.array(a) for a in arrs)
+    check_theta(th, "theta")
+    geom = RotorGeometry.create(nb_a, R, c, np.full_like(R, root_cutout_m), n_sections)
+    model = DescentModel(geom, scenario)
+    sc = model.scenario
+    n = R.shape[0]
+
+    # free fall, all designs together
+    y0 = np.concatenate([np.full(n, sc.h0_m), np.full(n, sc.v0_m_s)])
+    if sc.t_deploy_s > 0:
+        def ff(t, y):
+            dh, dv, _ = model.rates(y[:n], y[n:], 0.0, 0.0, False)
+            return np.concatenate([dh, dv])
+        sol = solve_ivp(ff, (0.0, sc.t_deploy_s), y0, rtol=rtol, atol=rtol)
+        y0 = sol.y[:, -1]
+    h_dep, v_dep = y0[:n].copy(), y0[n:].copy()
+    if np.any(h_dep <= 0) or (sc.flare_height_m is not None and np.any(h_dep <= sc.flare_height_m)):
+        raise ValueError("simulate_batch needs every design to deploy above the ground and the flare "
+                         "height; use simulate_descent for such a scenario")
+
+    bounds = [(h_dep, np.zeros(n) if sc.flare_height_m is None else np.full(n, sc.flare_height_m), th)]
+    if sc.flare_height_m is not None:
+        bounds.append((np.full(n, sc.flare_height_m), np.zeros(n), np.full(n, sc.flare_theta_rad)))
+    z = np.concatenate([np.full(n, sc.t_deploy_s), v_dep, np.zeros(n)])
+    min_v = np.full(n, np.inf)
+    max_av = np.full(n, -np.inf)
+    for h_start, h_end, theta in bounds:
+        span = h_start - h_end
+
+        def rhs(s, z, h_start=h_start, h_end=h_end, span=span, theta=theta):
+            v, w = z[n:2 * n], z[2 * n:]
+            _, dv, dw = model.rates(h_end + s * span, v, w, theta, True)
+            dt_ds = -span / np.maximum(v, 0.2)
+            return np.concatenate([dt_ds, dv * dt_ds, dw * dt_ds])
+
+        sol = solve_ivp(rhs, (1.0, 0.0), z, rtol=rtol, atol=rtol, dense_output=True)
+        if sol.status != 0:
+            raise RuntimeError(f"batch integration failed: {sol.message}")
+        ss = np.linspace(1.0, 0.0, n_samples)
+        zs = sol.sol(ss)
+        h_s = h_end[:, None] + ss[None, :] * span[:, None]
+        v_s, w_s = zs[n:2 * n], zs[2 * n:]
+        _, dv_s, _ = model.rates(h_s.T, v_s.T, w_s.T, theta, True)
+        max_av = np.maximum(max_av, np.max(-dv_s, axis=0))
+        min_v = np.minimum(min_v, np.min(v_s, axis=1))
+        z = sol.y[:, -1]
+    out = dict(
+        touchdown_time_s=z[:n].copy(), touchdown_speed_m_s=z[n:2 * n].copy(),
+        omega_touchdown_rad_s=z[2 * n:].copy(), deploy_height_m=h_dep, deploy_speed_m_s=v_dep,
+        max_decel_m_s2=max_av, total_mass_kg=np.broadcast_to(model.mass_kg, (n,)).copy(),
+        fallback=min_v < 0.2,
+    )
+    for i in np.flatnonzero(out["fallback"]):
+        d = Design(nb=int(nb_a[i]), radius_m=float(R[i]), chord_m=float(c[i]), theta_rad=float(th[i]),
+                   root_cutout_m=root_cutout_m, n_sections=n_sections)
+        s = simulate_descent(d, sc, rtol=rtol).summary
+        for k in ("touchdown_time_s", "touchdown_speed_m_s", "omega_touchdown_rad_s", "max_decel_m_s2"):
+            out[k][i] = s[k]
+    return out

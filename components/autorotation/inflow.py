@@ -1,0 +1,115 @@
+"""Axial induced velocity v_i from momentum theory (paper section 2.2.1, eqs. 23-24).
+
+Sign conventions (paper): V_c > 0 is the descent speed, i.e. air forced up through the rotor;
+v_i > 0 is the induced velocity, which opposes it, so the inflow at the disk is U_P = V_c - v_i.
+
+The induced-velocity curve v_i(V_c; v_h), continuous for every V_c:
+
+* windmill brake state, V_c >= 2 v_h (eq. 24), written in the cancellation-free form
+  v_i = v_h^2 / (V_c/2 + sqrt(V_c^2/4 - v_h^2));
+* vortex ring state, 0 <= V_c < 2 v_h: the empirical polynomial of Leishman, *Principles of
+  Helicopter Aerodynamics* (2nd ed., eq. 2.153), v_i/v_h = k + k1 x + k2 x^2 + k3 x^3 + k4 x^4 with
+  x = -V_c/v_h in [-2, 0], k = 1, k1 = -1.125, k2 = -1.372, k3 = -1.718, k4 = -0.655.  Multiplied by
+  v_h (the thesis script forgot that factor, see the tables' README).  At x = -2 the polynomial
+  gives 1.026 while eq. 24 gives exactly 1, so we add the linear term 0.026 x/2, which vanishes in
+  hover and makes the curve continuous at V_c = 2 v_h (a 2.6 % correction at the boundary, none at
+  hover);
+* climb, V_c < 0 (only met transiently): the momentum-theory climb solution
+  v_i = v_h^2 / (|V_c|/2 + sqrt(V_c^2/4 + v_h^2)), equal to v_h in hover.
+
+Two ways to choose v_h:
+
+``paper``
+    v_h from the weight, v_h = sqrt(m g / (2 rho A)) (eq. 23), as the thesis did.  Closed form.
+``momentum``
+    v_h from the rotor's own instantaneous BET thrust, v_h = sqrt(T / (2 rho A)), with T evaluated
+    at U_P = V_c - v_i: a scalar fixed point per design, solved by a vectorised bracketing root
+    finder (:func:`solve_momentum_inflow`).  Equal to ``paper`` in steady autorotation (T = W).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .backend import NUMPY
+
+INFLOW_MODELS = ("paper", "momentum")
+
+# Leishman's vortex-ring-state fit, v_i/v_h as a polynomial of x = -V_c/v_h
+_K = (1.0, -1.125, -1.372, -1.718, -0.655)
+_P_AT_MINUS_2 = sum(k * (-2.0) ** n for n, k in enumerate(_K))  # 1.026
+_VRS_CONTINUITY = 1.0 - _P_AT_MINUS_2  # correction coefficient of the x/(-2) term
+
+
+def hover_induced_velocity(thrust_N, rho_kg_m3, disk_area_m2, xp=NUMPY):
+    """v_h = sqrt(T / (2 rho A)) in m/s (eq. 23 with T = W); T <= 0 gives 0."""
+    return xp.sqrt(xp.maximum(thrust_N, 0.0) / (2.0 * rho_kg_m3 * disk_area_m2))
+
+
+def induced_velocity(V_c, v_h, xp=NUMPY):
+    """Induced velocity v_i (m/s) for descent speed V_c (m/s, > 0 down) and hover value v_h (m/s).
+
+    Piecewise over windmill brake / vortex ring / climb states (module docstring); continuous in
+    V_c and finite for every V_c including 0, and for v_h = 0 (no thrust: v_i = 0).
+    """
+    vh2 = v_h * v_h
+    # windmill brake state, eq. 24 (argument of sqrt guarded for the branch not taken)
+    root_wb = xp.sqrt(xp.maximum(0.25 * V_c * V_c - vh2, 0.0))
+    vi_wb = vh2 / xp.maximum(0.5 * V_c + root_wb, 1e-300)
+    # climb
+    vi_cl = vh2 / xp.maximum(0.5 * xp.abs(V_c) + xp.sqrt(0.25 * V_c * V_c + vh2), 1e-300)
+    # vortex ring state
+    x = -V_c / xp.maximum(v_h, 1e-12)
+    poly = _K[0] + x * (_K[1] + x * (_K[2] + x * (_K[3] + x * _K[4]))) + _VRS_CONTINUITY * x / -2.0
+    vi_vrs = v_h * poly
+    return xp.where(V_c >= 2.0 * v_h, vi_wb, xp.where(V_c >= 0.0, vi_vrs, vi_cl))
+
+
+def check_inflow_model(model: str) -> str:
+    if model not in INFLOW_MODELS:
+        raise ValueError(f"inflow model must be one of {INFLOW_MODELS}, got {model!r}")
+    return model
+
+
+def solve_momentum_inflow(V_c, thrust_of_vi, rho, disk_area, v_scale, xtol=1e-6):
+    """Solve v_i = induced_velocity(V_c, v_h(T_BET(v_i))) for N designs at once.
+
+    ``V_c``, ``rho``, ``disk_area``, ``v_scale`` are 1-D arrays of length N (m/s, kg/m^3, m^2, m/s);
+    ``thrust_of_vi(v_i, idx)`` returns the BET thrust in N of designs ``idx`` (integer array) for
+    trial induced velocities ``v_i`` (same length as ``idx``).  The residual
+    r(v_i) = v_i - induced_velocity(V_c, v_h(T)) is <= 0 at v_i = 0 and > 0 once v_i pushes the
+    flow down through the disk hard enough for the thrust to vanish.  The bracket [0, v_hi] is grown
+    until it changes sign, then refined by scipy's vectorised bracketing root finder (Chandrupatla's
+    method), to ``xtol`` m/s.  Returns v_i (N,).
+    """
+    from scipy.optimize import elementwise
+
+    V_c = np.atleast_1d(np.asarray(V_c, dtype=float))
+    n = V_c.shape[0]
+    rho = np.broadcast_to(rho, (n,))
+    disk_area = np.broadcast_to(disk_area, (n,))
+    all_idx = np.arange(n)
+
+    def residual(v_i, idx):
+        idx = idx.astype(np.intp)
+        vh = hover_induced_velocity(thrust_of_vi(v_i, idx), rho[idx], disk_area[idx])
+        return v_i - induced_velocity(V_c[idx], vh)
+
+    lo = np.zeros(n)
+    hi = np.abs(V_c) + 2.0 * np.maximum(np.broadcast_to(v_scale, (n,)), 1e-3)
+    r_hi = residual(hi, all_idx)
+    for _ in range(60):
+        bad = r_hi <= 0.0
+        if not np.any(bad):
+            break
+        lo = np.where(bad, hi, lo)
+        hi = np.where(bad, 2.0 * hi, hi)
+        r_hi = residual(hi, all_idx)
+    else:  # pragma: no cover - guarded by physics (thrust vanishes for a strong downflow)
+        raise RuntimeError("momentum inflow: could not bracket the induced velocity")
+    r_lo = residual(lo, all_idx)
+    done = r_lo == 0.0  # exact root at the lower end (e.g. no thrust at all)
+    if np.all(done):
+        return lo
+    res = elementwise.find_root(residual, (lo, hi), args=(all_idx.astype(float),),
+                                tolerances=dict(xatol=xtol, xrtol=1e-12))
+    return np.where(done, lo, res.x)

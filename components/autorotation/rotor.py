@@ -1,0 +1,238 @@
+"""Rotor in axial flight by Blade Element Theory (paper section 2.1, eqs. 1-11, 12-13, 19-22).
+
+Each blade is cut into ``n_sections`` elements of width dx = (R - r_root)/n from the root cut-out
+r_root to the tip, evaluated at their mid-points x_j (midpoint rule for eqs. 10-11).  At a section:
+
+    U_P = V_c - v_i                       (eq. 1, > 0: air going up through the disk)
+    U_T = omega x                         (eq. 2)
+    phi = atan2(U_P, U_T)                 (eq. 4; the signed form, so that U_P < 0 in the vortex
+                                           ring state or in climb gives phi < 0)
+    alpha = phi + theta                   (eq. 5, theta < 0 in autorotation)
+    Re = rho |U| c / mu                   (eq. 15)
+    dL, dD = 1/2 rho |U|^2 c dx (Cl, Cd)  (eqs. 6-7)
+    dT = N_b (dL cos phi + dD sin phi)        = N_b 1/2 rho c dx |U| (Cl U_T + Cd U_P)   (eq. 8)
+    dQ = N_b (dL sin phi - dD cos phi) x      = N_b 1/2 rho c dx |U| (Cl U_P - Cd U_T) x (eq. 9)
+
+(the right-hand forms use cos phi = U_T/|U|, sin phi = U_P/|U| and need no trigonometry).
+Q > 0 accelerates the rotor: d omega / dt = Q / I_rotor (eq. 19), with the thesis' thin-plate
+inertia I = (c^2 + 4 R^2) m_rot / 12.  Performance figures: solidity sigma = N_b c / (pi R)
+(eq. 12), disk loading DL = m / (pi R^2) (eq. 13), rotor drag coefficient
+CdR = T / (1/2 rho U_P^2 A) (eq. 21) and axial advance ratio lambda = U_P / (omega R) (eq. 22).
+
+The functions take the array namespace ``xp`` (``backend.NUMPY`` or casadi) and a polar callable,
+so that the optimal-flare problem evaluates the very same expressions symbolically.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import body, inflow
+from .backend import NUMPY
+from .polars import default_polar
+
+THETA_LIMIT_RAD = math.radians(30.0)
+
+
+def blade_element_loads(U_P, omega, theta, rho, mu, nb, chord, x, dx, polar_fn, xp=NUMPY):
+    """Section kinematics and loads (eqs. 1-9) for all blade elements.
+
+    Scalar-per-rotor quantities (U_P m/s, omega rad/s, theta rad, rho kg/m^3, mu Pa s, nb, chord m,
+    dx m) must broadcast against the section positions ``x`` (m, sections on the last axis).
+    ``polar_fn(alpha_rad, Re) -> (Cl, Cd)``.  Returns a dict of per-section arrays:
+    U_T, phi, alpha, Re, cl, cd, dT (N), dQ (N m).
+    """
+    U_T = omega * x
+    U = xp.sqrt(U_P * U_P + U_T * U_T)
+    phi = xp.arctan2(U_P, U_T)
+    alpha = phi + theta
+    Re = rho * U * chord / mu
+    cl, cd = polar_fn(alpha, Re)
+    q = (0.5 * nb) * rho * chord * dx * U
+    dT = q * (cl * U_T + cd * U_P)
+    dQ = q * (cl * U_P - cd * U_T) * x
+    return dict(U_T=U_T, phi=phi, alpha=alpha, Re=Re, cl=cl, cd=cd, dT=dT, dQ=dQ)
+
+
+def thrust_torque(U_P, omega, theta, rho, mu, nb, chord, x, dx, polar_fn, xp=NUMPY):
+    """Rotor thrust T (N) and torque Q (N m), eqs. 10-11, summed over the sections."""
+    e = blade_element_loads(U_P, omega, theta, rho, mu, nb, chord, x, dx, polar_fn, xp)
+    return xp.sum_sections(e["dT"]), xp.sum_sections(e["dQ"])
+
+
+def _require(cond, message):
+    if not np.all(cond):
+        raise ValueError(message)
+
+
+def check_theta(theta_rad, name="theta"):
+    """Collective pitch must be finite and |theta| <= 30 deg."""
+    th = np.asarray(theta_rad, dtype=float)
+    _require(np.isfinite(th), f"{name} must be finite, got {theta_rad!r}")
+    _require(np.abs(th) <= THETA_LIMIT_RAD + 1e-12,
+             f"{name} must lie in [-30, 30] deg, got {np.degrees(th)} deg")
+    return th
+
+
+@dataclass(frozen=True)
+class RotorGeometry:
+    """Blade geometry of one rotor or of N rotors (arrays of shape (N,)), SI units.
+
+    Parameters: nb (number of blades, integer >= 1), radius_m (R), chord_m (c),
+    root_cutout_m (r_root, 0 <= r_root < R) and n_sections (blade elements per blade, >= 1).
+    """
+
+    nb: np.ndarray
+    radius_m: np.ndarray
+    chord_m: np.ndarray
+    root_cutout_m: np.ndarray
+    n_sections: int
+
+    @classmethod
+    def create(cls, nb, radius_m, chord_m, root_cutout_m=0.1, n_sections=20):
+        nb_a = np.asarray(nb, dtype=float)
+        R = np.asarray(radius_m, dtype=float)
+        c = np.asarray(chord_m, dtype=float)
+        r0 = np.asarray(root_cutout_m, dtype=float)
+        for name, val in (("nb", nb_a), ("radius_m", R), ("chord_m", c), ("root_cutout_m", r0)):
+            _require(np.isfinite(val), f"{name} must be finite, got {val}")
+        _require((nb_a >= 1) & (nb_a == np.round(nb_a)), f"nb must be an integer >= 1, got {nb}")
+        _require(R > 0, f"radius_m must be > 0 m, got {radius_m}")
+        _require(c > 0, f"chord_m must be > 0 m, got {chord_m}")
+        _require(c < 2 * R, f"chord_m must be < 2 R (got c={chord_m}, R={radius_m})")
+        _require((r0 >= 0) & (r0 < R), f"root_cutout_m must lie in [0, R), got {root_cutout_m} (R={radius_m})")
+        if isinstance(n_sections, bool) or int(n_sections) != n_sections or int(n_sections) < 1:
+            raise ValueError(f"n_sections must be an integer >= 1, got {n_sections!r}")
+        return cls(nb_a, R, c, r0, int(n_sections))
+
+    # --- derived geometry (cheap; cached by the Rotor that owns it) ------------------------
+    @property
+    def dx_m(self):
+        """Blade element width (R - r_root)/n in m."""
+        return (self.radius_m - self.root_cutout_m) / self.n_sections
+
+    @property
+    def x_m(self):
+        """Section mid-point radii in m, shape (..., n_sections)."""
+        j = np.arange(self.n_sections) + 0.5
+        return self.root_cutout_m[..., None] + j * self.dx_m[..., None]
+
+    @property
+    def disk_area_m2(self):
+        return np.pi * self.radius_m ** 2
+
+    @property
+    def solidity(self):
+        """sigma = N_b c / (pi R), eq. 12."""
+        return self.nb * self.chord_m / (np.pi * self.radius_m)
+
+    @property
+    def blade_mass_kg(self):
+        return body.blade_mass(self.nb, self.radius_m)
+
+    @property
+    def recovery_mass_kg(self):
+        return body.recovery_mass(self.nb, self.radius_m)
+
+    @property
+    def inertia_kg_m2(self):
+        return body.rotor_inertia(self.nb, self.radius_m, self.chord_m)
+
+
+class Rotor:
+    """A BET rotor (one design, or N designs with arrays of shape (N,)) with its inflow model.
+
+    ``loads(V_c, omega, theta, rho, mu, weight)`` gives thrust, torque, v_i and U_P; inputs
+    broadcast against the design arrays.  ``inflow_model``: ``"paper"`` (v_h from the weight) or
+    ``"momentum"`` (v_h from the BET thrust), see :mod:`autorotation.inflow`.
+    """
+
+    def __init__(self, geometry: RotorGeometry, inflow_model: str = "paper", polar=None):
+        self.geometry = geometry
+        self.inflow_model = inflow.check_inflow_model(inflow_model)
+        self.polar = polar if polar is not None else default_polar()
+        g = geometry
+        # section arrays with a trailing section axis, so per-rotor inputs broadcast as (..., 1)
+        self.x = g.x_m
+        self.dx = g.dx_m[..., None]
+        self.nb = g.nb[..., None]
+        self.chord = g.chord_m[..., None]
+        self.disk_area = g.disk_area_m2
+        self.radius = g.radius_m
+        self.inertia = g.inertia_kg_m2
+        self._polar_fn = lambda a, re: self.polar.coefficients(a, re, check=False)
+        self._span = g.radius_m - g.root_cutout_m
+
+    def elements(self, U_P, omega, theta, rho, mu):
+        """Per-section dict (see :func:`blade_element_loads`) for per-rotor inputs."""
+        e = lambda a: np.asarray(a, dtype=float)[..., None]
+        return blade_element_loads(e(U_P), e(omega), e(theta), e(rho), e(mu), self.nb,
+                                   self.chord, self.x, self.dx, self._polar_fn)
+
+    def thrust_torque(self, U_P, omega, theta, rho, mu):
+        el = self.elements(U_P, omega, theta, rho, mu)
+        return el["dT"].sum(axis=-1), el["dQ"].sum(axis=-1)
+
+    def induced_velocity(self, V_c, omega, theta, rho, mu, weight_N):
+        """v_i in m/s for the chosen inflow model."""
+        V_c = np.asarray(V_c, dtype=float)
+        if self.inflow_model == "paper":
+            vh = inflow.hover_induced_velocity(weight_N, rho, self.disk_area)
+            return inflow.induced_velocity(V_c, vh)
+        shape = np.broadcast_shapes(V_c.shape, np.shape(omega), np.shape(theta), np.shape(rho),
+                                    np.shape(self.radius))
+        flat = lambda a: np.broadcast_to(np.asarray(a, dtype=float), shape).ravel()
+        Vf, wf, thf, rf, mf = (flat(a) for a in (V_c, omega, theta, rho, mu))
+        x = np.broadcast_to(self.x, shape + self.x.shape[-1:]).reshape(-1, self.x.shape[-1])
+        bshape = shape + (1,)
+        dx, nb, ch = (np.broadcast_to(a, bshape).reshape(-1, 1) for a in (self.dx, self.nb, self.chord))
+        area = np.broadcast_to(self.disk_area, shape).ravel()
+
+        def thrust_of_vi(v_i, idx):
+            el = blade_element_loads((Vf[idx] - v_i)[:, None], wf[idx, None], thf[idx, None],
+                                     rf[idx, None], mf[idx, None], nb[idx], ch[idx], x[idx],
+                                     dx[idx], self._polar_fn)
+            return el["dT"].sum(axis=-1)
+
+        vh_w = inflow.hover_induced_velocity(np.broadcast_to(weight_N, shape).ravel(), rf, area)
+        vi = inflow.solve_momentum_inflow(Vf, thrust_of_vi, rf, area, vh_w)
+        return vi.reshape(shape)
+
+    def loads(self, V_c, omega, theta, rho, mu, weight_N):
+        """(T N, Q N m, v_i m/s, U_P m/s) at descent speed V_c, rotor speed omega, pitch theta."""
+        v_i = self.induced_velocity(V_c, omega, theta, rho, mu, weight_N)
+        U_P = np.asarray(V_c, dtype=float) - v_i
+        T, Q = self.thrust_torque(U_P, omega, theta, rho, mu)
+        return T, Q, v_i, U_P
+
+    def performance(self, V_c, omega, theta, rho, mu, weight_N):
+        """All rotor outputs as a dict: T, Q, v_i, U_P, CdR, lambda_axial, stalled_fraction,
+        domega_dt, plus the per-section distributions under ``sections``."""
+        v_i = self.induced_velocity(V_c, omega, theta, rho, mu, weight_N)
+        U_P = np.asarray(V_c, dtype=float) - v_i
+        el = self.elements(U_P, omega, theta, rho, mu)
+        T, Q = el["dT"].sum(axis=-1), el["dQ"].sum(axis=-1)
+        stall = np.abs(el["alpha"]) > self.polar.stall_angle_rad(el["Re"])
+        stalled_fraction = (stall * self.dx).sum(axis=-1) / self._span
+        return dict(
+            thrust=T, torque=Q, v_i=v_i, U_P=U_P,
+            CdR=drag_coefficient(T, rho, U_P, self.disk_area),
+            lambda_axial=advance_ratio(U_P, omega, self.radius),
+            stalled_fraction=stalled_fraction,
+            domega_dt=Q / self.inertia,
+            sections=el,
+        )
+
+
+def drag_coefficient(thrust_N, rho, U_P, disk_area_m2):
+    """Rotor drag coefficient CdR = T / (1/2 rho U_P^2 A) (eq. 21); U_P^2 floored at 1e-6 m^2/s^2
+    so that U_P -> 0 (vortex ring state) gives a large finite number, not inf."""
+    return thrust_N / (0.5 * rho * np.maximum(np.asarray(U_P) ** 2, 1e-6) * disk_area_m2)
+
+
+def advance_ratio(U_P, omega, radius_m):
+    """Axial advance ratio lambda = U_P / (omega R) (eq. 22); omega R floored at 1e-6 m/s so that
+    a rotor at rest (just deployed) gives a large finite number, not inf."""
+    return np.asarray(U_P) / np.maximum(np.asarray(omega) * radius_m, 1e-6)

@@ -45,12 +45,13 @@ MODELS = ("thesis", "isa")
 
 def gravity(h_m):
     """Gravitational acceleration g(h) = G M / (r + h)^2 in m/s^2 (universal gravitation)."""
-    return G_UNIVERSAL * M_EARTH_KG / (R_EARTH_M + np.asarray(h_m, dtype=float)) ** 2
+    h = h_m if type(h_m) is float else np.asarray(h_m, dtype=float)  # floats stay fast floats
+    return G_UNIVERSAL * M_EARTH_KG / (R_EARTH_M + h) ** 2
 
 
 def sutherland_viscosity(temperature_K):
     """Dynamic viscosity of air in Pa s by Sutherland's law with the thesis constants."""
-    T = np.asarray(temperature_K, dtype=float)
+    T = temperature_K if type(temperature_K) is float else np.asarray(temperature_K, dtype=float)
     return MU_REF_PA_S * (T / T_REF_K) ** 1.5 * (T_REF_K + S_SUTHERLAND_K) / (T + S_SUTHERLAND_K)
 
 
@@ -73,7 +74,7 @@ class Atmosphere:
     1.292
     """
 
-    def __init__(self, model: str = "thesis", dh_m: float = 1.0):
+    def __init__(self, model: str = "thesis", dh_m: float = 5.0):
         if model not in MODELS:
             raise ValueError(f"atmosphere model must be one of {MODELS}, got {model!r}")
         self.model = model
@@ -100,6 +101,7 @@ class Atmosphere:
         self._n = n
         # columns: rho, T (pressure, mu, a derived from them, so every model is self-consistent)
         self._table = np.column_stack([rho, T])
+        self._rows = self._table.tolist()
 
     def _lookup(self, h_m, check: bool = True):
         h = np.asarray(h_m, dtype=float)
@@ -117,12 +119,23 @@ class Atmosphere:
         row = self._table[i] * (1.0 - w) + self._table[i + 1] * w
         return row[..., 0], row[..., 1]
 
+    def _lookup_scalar(self, h):
+        # same linear interpolation as _lookup, in plain floats: ~10x faster for one height
+        u = (h - self._h0) * self._inv_dh
+        i = min(max(int(u), 0), self._n - 2)
+        w = u - i
+        r0, r1 = self._rows[i], self._rows[i + 1]
+        return r0[0] + (r1[0] - r0[0]) * w, r0[1] + (r1[1] - r0[1]) * w
+
     def density(self, h_m, check: bool = True):
         """Air density rho(h) in kg/m^3."""
         return self._lookup(h_m, check)[0]
 
     def rho_mu_g(self, h_m, check: bool = True):
         """(rho kg/m^3, mu Pa s, g m/s^2) at h: what the rotor and the body need, in one lookup."""
+        if not check and type(h_m) is float:  # hot path of the scalar simulation
+            rho, T = self._lookup_scalar(h_m)
+            return rho, sutherland_viscosity(T), gravity(h_m)
         rho, T = self._lookup(h_m, check)
         return rho, sutherland_viscosity(T), gravity(h_m)
 

@@ -31,3 +31,30 @@ class Numpy:
 
 
 NUMPY = Numpy()
+
+
+class Scalar:
+    """Plain-float namespace for one rotor at one instant (the scalar simulation's hot path):
+    the same expressions as with numpy, without numpy's per-call overhead on 0-d arrays."""
+
+    name = "scalar"
+    import math as _m
+
+    sin = staticmethod(_m.sin)
+    cos = staticmethod(_m.cos)
+    arctan2 = staticmethod(_m.atan2)
+    sqrt = staticmethod(_m.sqrt)
+    abs = staticmethod(abs)
+    maximum = staticmethod(max)
+    minimum = staticmethod(min)
+
+    @staticmethod
+    def where(cond, a, b):
+        return a if cond else b
+
+    @staticmethod
+    def sum_sections(a):  # pragma: no cover - sections are always arrays
+        return sum(a)
+
+
+SCALAR = Scalar()

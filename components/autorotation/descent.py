@@ -109,7 +109,8 @@ class DescentModel:
 
     def rates(self, h, v, omega, theta, deployed: bool):
         """(dh/dt, dv/dt, d omega/dt) at state (h, v, omega) with pitch theta (arrays broadcast)."""
-        rho, mu, g = self.atmosphere.rho_mu_g(np.maximum(h, 0.0), check=False)
+        h = max(float(h), 0.0) if np.ndim(h) == 0 else np.maximum(h, 0.0)
+        rho, mu, g = self.atmosphere.rho_mu_g(h, check=False)
         drag = stage_drag(rho, v, self.drag_area_m2)
         if deployed:
             T, Q, _, _ = self.rotor.loads(v, omega, theta, rho, mu, self.mass_kg * g)
@@ -163,8 +164,9 @@ class DescentResult:
 def _peaks(t, y, min_prominence):
     from scipy.signal import find_peaks
 
-    idx, _ = find_peaks(y, prominence=min_prominence)
-    return [(float(t[i]), float(y[i])) for i in idx]
+    # pad with -inf so that a maximum right at deployment (instant deployment) counts as a peak
+    idx, _ = find_peaks(np.concatenate([[-np.inf], y, [-np.inf]]), prominence=min_prominence)
+    return [(float(t[i - 1]), float(y[i - 1])) for i in idx]
 
 
 def summarise(table: dict, mass_kg: float, t_deploy: float, flare_t: float | None) -> dict:
@@ -198,12 +200,15 @@ def _check_tolerance(rtol):
         raise ValueError(f"rtol must lie in [1e-12, 0.1], got {rtol!r}")
 
 
-def simulate_descent(design: Design = Design(), scenario: Scenario = Scenario(), rtol: float = 1e-6,
-                     method: str = "RK45", output_dt: float = 0.05,
+def simulate_descent(design: Design = Design(), scenario: Scenario = Scenario(), rtol: float = 1e-5,
+                     method: str = "LSODA", output_dt: float = 0.05,
                      theta_schedule=None) -> DescentResult:
     """Simulate one descent (module docstring) and return its table and summary.
 
-    rtol: relative tolerance of ``solve_ivp`` (atol = rtol in m, m/s, rad/s).  output_dt: spacing
+    rtol: relative tolerance of ``solve_ivp`` (atol = rtol in m, m/s, rad/s).  method: its
+    integrator; LSODA by default because the coupled (v, omega) dynamics are mildly stiff over the
+    ~200 s descent (time constants ~0.5 s): explicit RK45 needs 2.5x more rate evaluations, bounded
+    by stability rather than accuracy (build_tools/benchmark_descent.py).  output_dt: spacing
     of the output table in s (the solver's dense output is sampled there; events are included
     exactly).  theta_schedule: optional callable theta(t, h) in rad overriding the collective
     pitch after deployment (used to replay an optimal flare); it must be smooth between events.
@@ -326,7 +331,7 @@ def simulate_fixed_step(design: Design = Design(), scenario: Scenario = Scenario
 
 def simulate_batch(nb, radius_m, chord_m, theta_rad, scenario: Scenario = Scenario(),
                    rtol: float = 1e-5, root_cutout_m: float = 0.1, n_sections: int = 20,
-                   n_samples: int = 400) -> dict:
+                   n_samples: int = 400, method: str = "BDF") -> dict:
     """Simulate N designs at once (arrays of shape (N,) for nb, R, c, theta) through the same rates.
 
     Free fall: one ``solve_ivp`` in time over the 3N stacked states up to t_deploy.  Deployed
@@ -368,6 +373,11 @@ def simulate_batch(nb, radius_m, chord_m, theta_rad, scenario: Scenario = Scenar
     if sc.flare_height_m is not None:
         bounds.append((np.full(n, sc.flare_height_m), np.zeros(n), np.full(n, sc.flare_theta_rad)))
     z = np.concatenate([np.full(n, sc.t_deploy_s), v_dep, np.zeros(n)])
+    # each design's (t, v, omega) couple only among themselves: a block-diagonal Jacobian, so the
+    # implicit integrator's finite-difference Jacobian costs 3 rate evaluations, whatever N
+    from scipy.sparse import identity, kron
+
+    pattern = kron(np.ones((3, 3)), identity(n), format="csc")
     min_v = np.full(n, np.inf)
     max_av = np.full(n, -np.inf)
     for h_start, h_end, theta in bounds:
@@ -379,11 +389,13 @@ def simulate_batch(nb, radius_m, chord_m, theta_rad, scenario: Scenario = Scenar
             dt_ds = -span / np.maximum(v, 0.2)
             return np.concatenate([dt_ds, dv * dt_ds, dw * dt_ds])
 
-        sol = solve_ivp(rhs, (1.0, 0.0), z, rtol=rtol, atol=rtol, dense_output=True)
+        sol = solve_ivp(rhs, (1.0, 0.0), z, method=method, rtol=rtol, atol=rtol, dense_output=True,
+                        **({} if method in ("RK45", "RK23", "DOP853") else {"jac_sparsity": pattern}))
         if sol.status != 0:
             raise RuntimeError(f"batch integration failed: {sol.message}")
-        ss = np.linspace(1.0, 0.0, n_samples)
-        zs = sol.sol(ss)
+        # maxima over the solver's own steps (they cluster at the peaks) and a uniform sampling
+        ss = np.concatenate([np.linspace(1.0, 0.0, n_samples), sol.t])
+        zs = np.concatenate([sol.sol(ss[:n_samples]), sol.y], axis=1)
         h_s = h_end[:, None] + ss[None, :] * span[:, None]
         v_s, w_s = zs[n:2 * n], zs[2 * n:]
         _, dv_s, _ = model.rates(h_s.T, v_s.T, w_s.T, theta, True)

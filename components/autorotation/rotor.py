@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import body, inflow
-from .backend import NUMPY
+from .backend import NUMPY, SCALAR
 from .polars import default_polar
 
 THETA_LIMIT_RAD = math.radians(30.0)
@@ -177,10 +177,16 @@ class Rotor:
 
     def induced_velocity(self, V_c, omega, theta, rho, mu, weight_N):
         """v_i in m/s for the chosen inflow model."""
-        V_c = np.asarray(V_c, dtype=float)
         if self.inflow_model == "paper":
-            vh = inflow.hover_induced_velocity(weight_N, rho, self.disk_area)
-            return inflow.induced_velocity(V_c, vh)
+            scalar = np.ndim(V_c) == 0 and np.ndim(weight_N) == 0 and np.ndim(rho) == 0 \
+                and self.radius.ndim == 0
+            xp = SCALAR if scalar else NUMPY
+            if scalar:
+                V_c, weight_N, rho = float(V_c), float(weight_N), float(rho)
+            vh = inflow.hover_induced_velocity(weight_N, rho, float(self.disk_area) if scalar
+                                               else self.disk_area, xp)
+            return inflow.induced_velocity(V_c, vh, xp)
+        V_c = np.asarray(V_c, dtype=float)
         shape = np.broadcast_shapes(V_c.shape, np.shape(omega), np.shape(theta), np.shape(rho),
                                     np.shape(self.radius))
         flat = lambda a: np.broadcast_to(np.asarray(a, dtype=float), shape).ravel()

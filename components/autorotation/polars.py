@@ -1,0 +1,148 @@
+"""Blade-section polar Cl(alpha, Re), Cd(alpha, Re) for the BET rotor.
+
+Physics.  The blade element sees a 2-D section (NACA 0012, symmetric) at angle of attack alpha and
+chord Reynolds number Re; lift and drag per unit span are 1/2 rho U^2 c Cl and 1/2 rho U^2 c Cd.
+In autorotation alpha can be anything: small near the tip, past the stall (alpha_crit, the angle of
+maximum Cl, paper section 2.2) inboard, and beyond 90 deg (flow from the trailing edge) near the
+root and during transients, so the polar covers the full circle -180..180 deg and is periodic.
+
+Sources (details and equations in build_tools/build_polars.py, which writes data/naca0012_polar.npz):
+  * 0..89.29 deg: the thesis author's tables (XFLR5 below ~19-28 deg, blended with Re-independent
+    wind-tunnel data above), data/thesis_tables/SOURCE.md;
+  * negative angles: the symmetric-section identities Cl(-a) = -Cl(a), Cd(-a) = Cd(a);
+  * 89.29..180 deg: flat-plate model with reversed-flow attached lift near 180 deg, after Sheldahl &
+    Klimas 1981, SAND80-2114.
+The database is a regular grid in (alpha_deg, log10 Re), PCHIP-resampled (continuous, no
+overshoot), fine enough (0.5 deg, 0.025 decade) that a cubic B-spline on the same grid (casadi)
+and the bilinear lookup here agree at the nodes and stay close between them (largest difference
+~0.08 in Cl, at the sharpest XFoil stall; 99 % of points within 0.003).
+
+Outside the tables in Re (Re < 1e3 or > 2e7) the edge value is held, the usual choice in BET codes.
+alpha is periodic: any real alpha is wrapped to [-pi, pi).
+"""
+from __future__ import annotations
+
+import functools
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+_PACKAGED = "data/naca0012_polar.npz"
+
+
+class Polar:
+    """Cl(alpha, Re), Cd(alpha, Re) of the blade section on a regular (alpha, log10 Re) grid.
+
+    alpha_deg (n_a,)   regular grid, -180..180 deg (both ends stored, rows equal: periodic)
+    log10_re (n_r,)    regular grid, 3.0..log10(2e7) for the packaged database
+    cl, cd (n_a, n_r)
+    alpha_stall_deg (n_r,)  critical angle of attack (max Cl in 0..30 deg) at each log10_re
+    source             provenance lines stored with the database
+
+    coefficients() is the hot path (~1e5 calls per simulation on 20..20000 points): bilinear
+    interpolation by direct index arithmetic on the regular grid, one np.take of precomputed
+    per-cell coefficients, no searchsorted and no scipy objects.
+    """
+
+    def __init__(self, alpha_deg, log10_re, cl, cd, alpha_stall_deg, source=()):
+        self.alpha_deg = np.asarray(alpha_deg, dtype=float)          # (n_a,), -180..180
+        self.log10_re = np.asarray(log10_re, dtype=float)            # (n_r,)
+        self.cl = np.asarray(cl, dtype=float)                        # (n_a, n_r)
+        self.cd = np.asarray(cd, dtype=float)                        # (n_a, n_r)
+        self.alpha_stall_deg = np.asarray(alpha_stall_deg, dtype=float)  # (n_r,)
+        self.source = tuple(str(s) for s in source)
+        n_a, n_r = self.alpha_deg.size, self.log10_re.size
+        if self.cl.shape != (n_a, n_r) or self.cd.shape != (n_a, n_r):
+            raise ValueError("cl, cd must have shape (alpha_deg.size, log10_re.size)")
+        if self.alpha_stall_deg.shape != (n_r,):
+            raise ValueError("alpha_stall_deg must have shape (log10_re.size,)")
+        for name, grid in (("alpha_deg", self.alpha_deg), ("log10_re", self.log10_re)):
+            step = np.diff(grid)
+            if grid.size < 2 or not np.allclose(step, step[0], rtol=1e-9, atol=0.0) or step[0] <= 0:
+                raise ValueError(f"{name} must be a regular increasing grid")
+        if not (np.isclose(self.alpha_deg[0], -180.0) and np.isclose(self.alpha_deg[-1], 180.0)):
+            raise ValueError("alpha_deg must run from -180 to 180 deg")
+        # hot-path constants: grid position x = alpha_rad * inv + offset (same for log10 Re), and
+        # per-cell bilinear coefficients of cl and cd, one row of 8 per cell, so that one np.take
+        # fetches everything a point needs: f = c0 + c1 fy + fx (c2 + c3 fy)
+        self._inv_dalpha_rad = 1.0 / np.radians(self.alpha_deg[1] - self.alpha_deg[0])
+        self._alpha_offset = -np.radians(self.alpha_deg[0]) * self._inv_dalpha_rad
+        self._n_alpha_cells = float(n_a - 1)   # one period: the alpha position wraps modulo this
+        self._inv_dlog10_re = 1.0 / (self.log10_re[1] - self.log10_re[0])
+        self._log10_re_offset = -self.log10_re[0] * self._inv_dlog10_re
+        self._n_re_cells = float(n_r - 1)
+        cells = [_bilinear_cells(g) for g in (self.cl, self.cd)]
+        self._cells = np.ascontiguousarray(np.concatenate(cells, axis=-1).reshape(-1, 8))
+
+    @classmethod
+    def load(cls, path=None) -> "Polar":
+        """Read an npz written by build_tools/build_polars.py (default: the packaged one)."""
+        if path is None:
+            with resources.as_file(resources.files("autorotation") / _PACKAGED) as p:
+                return cls.load(p)
+        with np.load(Path(path), allow_pickle=False) as data:
+            return cls(data["alpha_deg"], data["log10_re"], data["cl"], data["cd"],
+                       data["alpha_stall_deg"], data["source"] if "source" in data else ())
+
+    def _re_position(self, reynolds):
+        """Cell index j (float) and fraction fy along log10 Re, Re clipped to the grid."""
+        y = np.clip(np.log10(reynolds) * self._inv_dlog10_re + self._log10_re_offset,
+                    0.0, self._n_re_cells)
+        j = np.minimum(np.floor(y), self._n_re_cells - 1.0)
+        return j, y - j
+
+    def coefficients(self, alpha_rad, reynolds, check=True) -> tuple[np.ndarray, np.ndarray]:
+        """(Cl, Cd) at alpha_rad (any real, wrapped to [-pi, pi)) and Reynolds number.
+
+        alpha_rad and reynolds broadcast against each other.  Bilinear in (alpha, log10 Re) on the
+        grid; Re outside the grid (1e3..2e7) takes the edge value.  check=False skips the input
+        validation (hot path with trusted inputs).
+        """
+        alpha_rad = np.asarray(alpha_rad, dtype=float)
+        reynolds = np.asarray(reynolds, dtype=float)
+        if check:
+            _check(alpha_rad, reynolds)
+        n = self._n_alpha_cells
+        x = alpha_rad * self._inv_dalpha_rad + self._alpha_offset
+        x -= n * np.floor(x * (1.0 / n))                 # periodic wrap to [0, n]
+        i = np.minimum(np.floor(x), n - 1.0)             # x == n can happen by rounding
+        fx = x - i
+        j, fy = self._re_position(reynolds)
+        c = np.take(self._cells, (i * self._n_re_cells + j).astype(np.intp), axis=0)
+        cl = c[..., 0] + fy * c[..., 1] + fx * (c[..., 2] + fy * c[..., 3])
+        cd = c[..., 4] + fy * c[..., 5] + fx * (c[..., 6] + fy * c[..., 7])
+        return cl, cd
+
+    def stall_angle_rad(self, reynolds, check=True) -> np.ndarray:
+        """Critical angle of attack (maximum Cl in 0..30 deg) at Re, linear in log10 Re."""
+        reynolds = np.asarray(reynolds, dtype=float)
+        if check:
+            _check_re(reynolds)
+        j, fy = self._re_position(reynolds)
+        j = j.astype(np.intp)
+        a = self.alpha_stall_deg
+        return np.radians((1.0 - fy) * np.take(a, j) + fy * np.take(a, j + 1))
+
+
+def _bilinear_cells(grid):
+    """(n_a-1, n_r-1, 4): c0, c1, c2, c3 of f = c0 + c1 fy + fx (c2 + c3 fy) in each cell."""
+    g00, g01, g10, g11 = grid[:-1, :-1], grid[:-1, 1:], grid[1:, :-1], grid[1:, 1:]
+    return np.stack([g00, g01 - g00, g10 - g00, g11 - g10 - g01 + g00], axis=-1)
+
+
+def _check(alpha_rad, reynolds):
+    if not np.isfinite(alpha_rad).all():
+        raise ValueError("alpha_rad must be finite")
+    _check_re(reynolds)
+
+
+def _check_re(reynolds):
+    if not (reynolds > 0.0).all() or not np.isfinite(reynolds).all():
+        raise ValueError("reynolds must be finite and > 0")
+
+
+@functools.lru_cache(maxsize=None)
+def default_polar() -> Polar:
+    """The packaged NACA 0012 polar, loaded once."""
+    return Polar.load()

@@ -1,0 +1,717 @@
+"""Support code for the paper's studies, the papermill notebooks in ``studies/``.
+
+The notebooks call only the public API (:mod:`autorotation.descent`) and this module, then plot.
+It provides
+
+* parameter validation (``as_bool``, ``as_float_list``, ``as_bounds`` ...): papermill passes
+  ``-p name value`` values as Python literals *or strings* (``-p thetas_deg "[-10, -2]"`` arrives
+  as the string ``"[-10, -2]"``), so the helpers accept both and raise :class:`ParameterError`
+  (a ``ValueError``) with the parameter's name, the expected type and the received value;
+  :func:`check_unknown_parameters` catches misspelt ``-p`` names, which papermill only warns about;
+* a sweep runner, :func:`run_sweep`, mapping a picklable task over items with a
+  ``concurrent.futures``-style executor: by default a local ``ProcessPoolExecutor`` with two
+  workers, ``executor=None`` in-process, or any executor object with ``submit`` -- a Dask cluster
+  through :func:`dask_executor` / :func:`local_dask_client` (``Client.get_executor()``);
+* ready-made tasks (:func:`descent_task`, :func:`fixed_step_task`) and study helpers (spanwise
+  distributions at an instant, blade regions, stall-boundary bisection, GA population evaluation);
+* :func:`write_results`, the results-JSON writer (plain JSON: numpy scalars and arrays converted,
+  non-finite numbers written as ``null``).
+"""
+from __future__ import annotations
+
+import ast
+import concurrent.futures as cf
+import datetime as _dt
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+from dataclasses import asdict, is_dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .descent import (Design, DescentModel, Scenario, simulate_batch, simulate_descent,
+                      simulate_fixed_step)
+
+__all__ = [
+    "ParameterError", "as_bool", "as_int", "as_float", "as_str", "as_choice", "as_float_list",
+    "as_int_list", "as_bounds", "as_path", "as_optional_float", "check_unknown_parameters",
+    "run_sweep", "default_executor", "dask_executor", "local_dask_client",
+    "descent_task", "fixed_step_task", "spanwise", "blade_regions", "instant_index",
+    "has_second_peak", "bisect_boundary", "PopulationEvaluator", "GAProgress",
+    "cosimulation_status", "flare_status", "to_jsonable", "write_results", "Timer",
+    "PAPER",
+]
+
+# --------------------------------------------------------------------------------------------
+# The paper's published numbers (Marques, sections 2.2.2-3.4.1, table 1), for the comparisons
+# --------------------------------------------------------------------------------------------
+PAPER = dict(
+    ga_design=dict(nb=4, radius_m=1.9213, chord_m=0.0926, theta_deg=-2.8123),
+    ga_touchdown_speed_m_s=8.24,
+    deploy_height_m=2976.0,
+    deploy_speed_m_s=30.0,
+    ga_first_peak_a_v_m_s2=6.89,
+    ga_first_peak_a_ang_rad_s2=4.59,
+    ga_second_peak_a_v_m_s2=6.94,
+    ga_second_peak_a_ang_rad_s2=13.86,
+    ga_peak_interval_s=160.0,
+    ga_max_thrust_N=613.35,
+    ga_max_torque_Nm=149.16,
+    ga_omega_touchdown_rad_s=70.31,
+    ga_cdr_max=1.45,
+    ga_cdr_final=1.19,
+    ga_stalled_fraction_end=0.16,
+    flare_touchdown_speed_m_s=3.89,
+    flare_max_g=2.24,
+    flare_height_m=20.0,
+    flare_theta_deg=0.0,
+    verification_stalled_fraction_end=0.30,
+    theta_best_range_deg=(-2.9, -2.8),
+    theta_stalled_above_deg=-2.9,
+    radius_findings="R=0.4 m: no positive first a_v peak; R=3 m: terminal speed above R=2 m",
+    blades_best=5,
+    goal_touchdown_speed_m_s=5.95,
+)
+
+
+# --------------------------------------------------------------------------------------------
+# parameter validation
+# --------------------------------------------------------------------------------------------
+class ParameterError(ValueError):
+    """An invalid notebook parameter (name, expectation and received value in the message)."""
+
+
+def _fail(name, expected, value):
+    raise ParameterError(f"parameter {name!r}: expected {expected}, got {value!r} "
+                         f"({type(value).__name__})")
+
+
+def _literal(value):
+    """A string from ``papermill -p`` parsed as a Python/JSON literal if it looks like one."""
+    if isinstance(value, str):
+        s = value.strip()
+        if s[:1] in "[(" or s.lower() in ("true", "false", "none", "null"):
+            low = s.lower()
+            if low in ("true", "false"):
+                return low == "true"
+            if low in ("none", "null"):
+                return None
+            try:
+                return ast.literal_eval(s)
+            except (ValueError, SyntaxError):
+                return value
+    return value
+
+
+def as_bool(name, value):
+    """True/False (also the strings 'true'/'false' in any case)."""
+    value = _literal(value)
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    _fail(name, "a boolean (True/False)", value)
+
+
+def _is_number(v):
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
+
+
+def as_float(name, value, lo=None, hi=None, lo_open=False, hi_open=False):
+    """A finite real number within [lo, hi] (open ends if asked)."""
+    value = _literal(value)
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            _fail(name, "a number", value)
+    if not _is_number(value) or not math.isfinite(float(value)):
+        _fail(name, "a finite number", value)
+    x = float(value)
+    _check_range(name, x, lo, hi, lo_open, hi_open)
+    return x
+
+
+def as_optional_float(name, value, lo=None, hi=None, lo_open=False, hi_open=False):
+    """None or a number (see :func:`as_float`)."""
+    value = _literal(value)
+    if value is None:
+        return None
+    return as_float(name, value, lo, hi, lo_open, hi_open)
+
+
+def _check_range(name, x, lo, hi, lo_open=False, hi_open=False):
+    bad_lo = lo is not None and (x <= lo if lo_open else x < lo)
+    bad_hi = hi is not None and (x >= hi if hi_open else x > hi)
+    if bad_lo or bad_hi:
+        lb = "-inf" if lo is None else f"{lo:g}"
+        hb = "inf" if hi is None else f"{hi:g}"
+        raise ParameterError(f"parameter {name!r}: {x:g} is outside {'(' if lo_open else '['}"
+                             f"{lb}, {hb}{')' if hi_open else ']'}")
+
+
+def as_int(name, value, lo=None, hi=None):
+    """An integer within [lo, hi] (a float with an integral value is accepted)."""
+    value = _literal(value)
+    if isinstance(value, str):
+        try:
+            value = int(value)
+        except ValueError:
+            _fail(name, "an integer", value)
+    if isinstance(value, (float, np.floating)) and math.isfinite(value) and value == int(value):
+        value = int(value)
+    if not isinstance(value, (int, np.integer)) or isinstance(value, (bool, np.bool_)):
+        _fail(name, "an integer", value)
+    v = int(value)
+    _check_range(name, v, lo, hi)
+    return v
+
+
+def as_str(name, value):
+    if not isinstance(value, str) or not value:
+        _fail(name, "a non-empty string", value)
+    return value
+
+
+def as_choice(name, value, choices):
+    """One of ``choices`` (strings)."""
+    if not isinstance(value, str) or value not in choices:
+        raise ParameterError(f"parameter {name!r}: expected one of {list(choices)}, got {value!r}")
+    return value
+
+
+def _as_list(name, value, what):
+    value = _literal(value)
+    if isinstance(value, str) and "," in value:  # "1, 2, 3" without brackets
+        try:
+            value = ast.literal_eval(f"[{value}]")
+        except (ValueError, SyntaxError):
+            _fail(name, f"a list of {what}", value)
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if _is_number(value):
+        value = [value]
+    if not isinstance(value, (list, tuple)):
+        _fail(name, f"a list of {what}", value)
+    return list(value)
+
+
+def as_float_list(name, value, lo=None, hi=None, min_len=1, max_len=None, unique=True,
+                  sort=False, lo_open=False, hi_open=False):
+    """A non-empty list of finite numbers within [lo, hi] (a string like "[1, 2]" is parsed).
+
+    unique: reject repeated values; sort: return the values sorted ascending.
+    """
+    items = _as_list(name, value, "numbers")
+    if len(items) < min_len:
+        raise ParameterError(f"parameter {name!r}: needs at least {min_len} value(s), got {len(items)}"
+                             f" ({value!r})")
+    if max_len is not None and len(items) > max_len:
+        raise ParameterError(f"parameter {name!r}: at most {max_len} values, got {len(items)}")
+    out = []
+    for k, v in enumerate(items):
+        if not _is_number(v) or not math.isfinite(float(v)):
+            _fail(f"{name}[{k}]", "a finite number", v)
+        x = float(v)
+        _check_range(f"{name}[{k}]", x, lo, hi, lo_open, hi_open)
+        out.append(x)
+    if unique and len(set(out)) != len(out):
+        raise ParameterError(f"parameter {name!r}: repeated values in {out}")
+    return sorted(out) if sort else out
+
+
+def as_int_list(name, value, lo=None, hi=None, min_len=1, unique=True, sort=False):
+    """A non-empty list of integers within [lo, hi]."""
+    items = _as_list(name, value, "integers")
+    if len(items) < min_len:
+        raise ParameterError(f"parameter {name!r}: needs at least {min_len} value(s), got {len(items)}"
+                             f" ({value!r})")
+    out = [as_int(f"{name}[{k}]", v, lo, hi) for k, v in enumerate(items)]
+    if unique and len(set(out)) != len(out):
+        raise ParameterError(f"parameter {name!r}: repeated values in {out}")
+    return sorted(out) if sort else out
+
+
+def as_bounds(name, value, lo=None, hi=None, integer=False):
+    """A pair (low, high) with low < high, both within [lo, hi]."""
+    items = _as_list(name, value, "two numbers")
+    if len(items) != 2:
+        raise ParameterError(f"parameter {name!r}: expected a pair [low, high], got {value!r}")
+    conv = as_int if integer else as_float
+    a, b = (conv(f"{name}[{k}]", v, lo, hi) for k, v in enumerate(items))
+    if not a < b:
+        raise ParameterError(f"parameter {name!r}: inverted or empty bounds [{a:g}, {b:g}] "
+                             f"(need low < high)")
+    return a, b
+
+
+def as_path(name, value, suffix=None):
+    """A non-empty path string (optionally with the given suffix); its folder must exist."""
+    if not isinstance(value, (str, os.PathLike)) or not str(value).strip():
+        _fail(name, "a non-empty file path", value)
+    p = Path(value)
+    if suffix is not None and p.suffix != suffix:
+        raise ParameterError(f"parameter {name!r}: expected a *{suffix} path, got {str(value)!r}")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise ParameterError(f"parameter {name!r}: folder {str(parent)!r} does not exist")
+    return str(p)
+
+
+_IPYTHON_NAMES = {"In", "Out", "get_ipython", "exit", "quit", "open"}
+_PARAMETER_TYPES = (bool, int, float, str, list, tuple, dict, type(None), np.integer, np.floating)
+
+
+def check_unknown_parameters(namespace, known):
+    """Raise if ``namespace`` (a notebook's ``globals()``) holds data values not in ``known``.
+
+    Run right after the parameters cell (and papermill's injected cell): at that point the only
+    plain-data globals are the parameters, so any other one came from a misspelt ``-p`` name,
+    which papermill would otherwise accept with a mere warning.  Underscore names, modules,
+    functions and classes are ignored.
+    """
+    known = set(known)
+    extra = sorted(k for k, v in namespace.items()
+                   if not k.startswith("_") and k not in known and k not in _IPYTHON_NAMES
+                   and isinstance(v, _PARAMETER_TYPES))
+    if extra:
+        raise ParameterError(f"unknown parameter(s) {extra}; this notebook accepts {sorted(known)}")
+
+
+# --------------------------------------------------------------------------------------------
+# sweep runner
+# --------------------------------------------------------------------------------------------
+def default_executor(max_workers=2):
+    """Local processes: ``ProcessPoolExecutor(max_workers)``."""
+    return cf.ProcessPoolExecutor(max_workers=max_workers)
+
+
+def _progress(total, desc, enabled):
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, disable=not enabled, file=sys.stderr, mininterval=1.0,
+                dynamic_ncols=False, ncols=90)
+
+
+def run_sweep(fn, items, executor="processes", max_workers=2, progress=True, desc="sweep"):
+    """``[fn(item) for item in items]`` in item order, possibly in parallel.
+
+    executor:
+      ``"processes"`` (default) -- a ``ProcessPoolExecutor(max_workers)`` created and shut down here;
+      ``None`` -- in-process, sequentially;
+      an object with ``submit(fn, item)`` returning futures with ``result()`` -- e.g. any
+      ``concurrent.futures.Executor``, ``distributed.Client(...).get_executor()`` or a
+      ``distributed.Client`` itself (its ``get_executor()`` is used).
+    ``fn`` must be picklable (a module-level function) for process or cluster executors.
+    A tqdm bar on stderr shows the progress (``progress=False`` hides it).
+    """
+    items = list(items)
+    bar = _progress(len(items), desc, progress)
+    try:
+        if executor is None:
+            out = []
+            for it in items:
+                out.append(fn(it))
+                bar.update(1)
+            return out
+        if isinstance(executor, str):
+            if executor != "processes":
+                raise ValueError(f"executor must be 'processes', None or an executor object, "
+                                 f"got {executor!r}")
+            with default_executor(max_workers) as ex:
+                return _run_on(ex, fn, items, bar)
+        if hasattr(executor, "get_executor"):  # a distributed.Client
+            executor = executor.get_executor()
+        return _run_on(executor, fn, items, bar)
+    finally:
+        bar.close()
+
+
+def _run_on(executor, fn, items, bar):
+    futures = [executor.submit(fn, it) for it in items]
+    index = {id(f): k for k, f in enumerate(futures)}
+    out = [None] * len(items)
+    if all(isinstance(f, cf.Future) for f in futures):
+        for f in cf.as_completed(futures):
+            out[index[id(f)]] = f.result()
+            bar.update(1)
+    else:  # other future types: collect in order
+        for k, f in enumerate(futures):
+            out[k] = f.result()
+            bar.update(1)
+    return out
+
+
+def dask_executor(client):
+    """The ``concurrent.futures`` executor of a ``distributed.Client`` (for :func:`run_sweep`)."""
+    return client.get_executor()
+
+
+def local_dask_client(n_workers=2, processes=False, threads_per_worker=1, **kw):
+    """A ``distributed.Client`` on a new ``LocalCluster`` (``with local_dask_client() as c:``).
+
+    For a real cluster create ``distributed.Client("tcp://scheduler:8786")`` instead and pass it
+    (or its ``get_executor()``) as ``executor`` to :func:`run_sweep`.
+    """
+    from distributed import Client, LocalCluster
+
+    cluster = LocalCluster(n_workers=n_workers, processes=processes,
+                           threads_per_worker=threads_per_worker, dashboard_address=None, **kw)
+    client = Client(cluster)
+    _orig_close = client.close
+
+    def close(*a, **k):  # closing the client also closes its private cluster
+        try:
+            _orig_close(*a, **k)
+        finally:
+            cluster.close()
+
+    client.close = close
+    return client
+
+
+# --------------------------------------------------------------------------------------------
+# tasks (module level, so that they pickle to worker processes / Dask workers)
+# --------------------------------------------------------------------------------------------
+def descent_task(case):
+    """Run one descent.  ``case``: dict with ``design`` (Design), ``scenario`` (Scenario),
+    optional ``rtol`` (1e-5), ``columns`` (table columns to keep; default all), ``label``.
+
+    Returns a dict: label, design, scenario (as dicts), summary, table (dict of arrays),
+    wall_s, error (None, or the message if the simulation raised).
+    """
+    design = case["design"]
+    scenario = case.get("scenario", Scenario())
+    t0 = time.perf_counter()
+    try:
+        r = simulate_descent(design, scenario, rtol=case.get("rtol", 1e-5))
+    except (ValueError, RuntimeError) as exc:
+        return dict(label=case.get("label"), design=asdict(design), scenario=_scenario_dict(scenario),
+                    summary=None, table=None, wall_s=time.perf_counter() - t0,
+                    error=f"{type(exc).__name__}: {exc}")
+    cols = case.get("columns")
+    table = r.table if cols is None else {k: r.table[k] for k in cols}
+    return dict(label=case.get("label"), design=asdict(design), scenario=_scenario_dict(scenario),
+                summary=r.summary, table=table, wall_s=time.perf_counter() - t0, error=None)
+
+
+def fixed_step_task(case):
+    """``simulate_fixed_step`` for ``case`` = dict(design, scenario, dt); adds wall_s and dt."""
+    t0 = time.perf_counter()
+    out = simulate_fixed_step(case["design"], case.get("scenario", Scenario()), dt=case["dt"])
+    out.update(dt=case["dt"], wall_s=time.perf_counter() - t0)
+    return out
+
+
+def _scenario_dict(sc):
+    d = asdict(sc)
+    d.pop("stage", None)
+    return d
+
+
+# --------------------------------------------------------------------------------------------
+# spanwise distributions and blade regions
+# --------------------------------------------------------------------------------------------
+def instant_index(table, t):
+    """Index of the table row closest to time ``t`` (s)."""
+    return int(np.argmin(np.abs(np.asarray(table["t"]) - t)))
+
+
+def spanwise(design, scenario, table, index):
+    """Per-section distributions at row ``index`` of a descent table.
+
+    Evaluates ``DescentModel(design.geometry(), scenario).rotor.performance`` at that row's
+    (V_c = v, omega, theta, rho, mu, g).  Returns a dict of arrays over the sections:
+    x_m (radius), r_over_R, alpha_deg, stall_deg (critical angle at the local Re), phi_deg,
+    Re, cl, cd, dT_N, dQ_Nm, stalled (bool); and scalars t_s, stalled_fraction, thrust_N, torque_Nm,
+    lambda_axial, CdR.
+    """
+    m = DescentModel(design.geometry(), scenario)
+    i = int(index)
+    row = {k: float(np.asarray(table[k])[i]) for k in ("t", "v", "omega", "theta", "rho", "mu", "g")}
+    p = m.rotor.performance(row["v"], row["omega"], row["theta"], row["rho"], row["mu"],
+                            m.mass_kg * row["g"])
+    s = p["sections"]
+    x = np.asarray(m.rotor.x, dtype=float).reshape(-1)
+    stall = np.degrees(m.rotor.polar.stall_angle_rad(np.asarray(s["Re"]).reshape(-1)))
+    alpha = np.degrees(np.asarray(s["alpha"]).reshape(-1))
+    return dict(
+        t_s=row["t"], x_m=x, r_over_R=x / design.radius_m, alpha_deg=alpha, stall_deg=stall,
+        phi_deg=np.degrees(np.asarray(s["phi"]).reshape(-1)), Re=np.asarray(s["Re"]).reshape(-1),
+        cl=np.asarray(s["cl"]).reshape(-1), cd=np.asarray(s["cd"]).reshape(-1),
+        dT_N=np.asarray(s["dT"]).reshape(-1), dQ_Nm=np.asarray(s["dQ"]).reshape(-1),
+        stalled=np.abs(alpha) > stall,
+        stalled_fraction=float(p["stalled_fraction"]), thrust_N=float(p["thrust"]),
+        torque_Nm=float(p["torque"]), lambda_axial=float(p["lambda_axial"]), CdR=float(p["CdR"]),
+    )
+
+
+def blade_regions(span):
+    """Classify the sections of a :func:`spanwise` result into the paper's regions (fig. 3, 7).
+
+    stall: |alpha| above the critical angle; driving: unstalled with dQ > 0 (accelerates the
+    rotor); driven: unstalled with dQ <= 0.  Returns the per-section labels and, for each region,
+    its fraction of the blade span and its radial extent (r/R of its first and last section).
+    """
+    stalled = np.asarray(span["stalled"], dtype=bool)
+    dq = np.asarray(span["dQ_Nm"])
+    labels = np.where(stalled, "stall", np.where(dq > 0, "driving", "driven"))
+    rr = np.asarray(span["r_over_R"])
+    out = dict(labels=labels.tolist())
+    n = len(labels)
+    for name in ("driven", "driving", "stall"):
+        sel = labels == name
+        out[f"{name}_fraction"] = float(sel.sum() / n)
+        out[f"{name}_extent_r_over_R"] = [float(rr[sel].min()), float(rr[sel].max())] if sel.any() else None
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# stall boundary
+# --------------------------------------------------------------------------------------------
+def has_second_peak(summary):
+    """True if the descent shows a second a_v peak, i.e. the blade left the fully stalled state
+    (paper section 2.2.2) before touchdown."""
+    return summary is not None and len(summary["a_v_peaks"]) >= 2
+
+
+def bisect_boundary(predicate, lo, hi, tol, max_iter=60):
+    """Locate the switch of a boolean ``predicate`` between ``lo`` and ``hi`` by bisection.
+
+    ``predicate(lo) != predicate(hi)`` is required.  Returns dict(lo, hi, boundary (midpoint),
+    n_evaluations, history [(x, value)...]) with hi - lo <= tol.
+    """
+    if not tol > 0:
+        raise ValueError("tol must be > 0")
+    p_lo, p_hi = predicate(lo), predicate(hi)
+    hist = [(lo, p_lo), (hi, p_hi)]
+    if p_lo == p_hi:
+        raise ValueError(f"predicate is {p_lo} at both ends ({lo}, {hi}): no switch to locate")
+    k = 0
+    while abs(hi - lo) > tol and k < max_iter:
+        mid = 0.5 * (lo + hi)
+        p = predicate(mid)
+        hist.append((mid, p))
+        if p == p_lo:
+            lo = mid
+        else:
+            hi = mid
+        k += 1
+    return dict(lo=lo, hi=hi, boundary=0.5 * (lo + hi), n_evaluations=len(hist), history=hist,
+                value_at_lo=p_lo, value_at_hi=p_hi)
+
+
+# --------------------------------------------------------------------------------------------
+# GA: population evaluation through simulate_batch
+# --------------------------------------------------------------------------------------------
+class PopulationEvaluator:
+    """Objective for ``scipy.optimize.differential_evolution(..., vectorized=True)``.
+
+    Called with x of shape (4, S) -- rows N_b, R (m), c (m), theta (deg) -- it returns the S
+    touchdown speeds (m/s) from **one** ``simulate_batch`` call (or ``n_chunks`` calls run in
+    parallel on ``executor`` when n_chunks > 1).  Every evaluation is recorded in ``history``
+    (for the convergence plot).  A design the batch cannot simulate gets ``penalty``.
+    """
+
+    def __init__(self, scenario=Scenario(), rtol=1e-5, n_chunks=1, executor=None, penalty=1e3):
+        self.scenario = scenario
+        self.rtol = rtol
+        self.n_chunks = int(n_chunks)
+        self.executor = executor
+        self.penalty = float(penalty)
+        self.history = []          # rows (nb, R, c, theta_deg, touchdown_speed)
+        self.n_calls = 0
+        self.n_failures = 0
+        self.n_fallback = 0
+        self.wall_s = 0.0
+
+    def __call__(self, x):
+        t0 = time.perf_counter()
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        if x.shape[0] != 4 and x.shape[-1] == 4:
+            x = x.T
+        nb = np.round(x[0])
+        cols = np.array_split(np.arange(x.shape[1]), max(1, min(self.n_chunks, x.shape[1])))
+        chunks = [(nb[c], x[1, c], x[2, c], np.radians(x[3, c]), self.scenario, self.rtol)
+                  for c in cols]
+        if len(chunks) == 1 or self.executor is None:
+            results = [_batch_chunk(ch) for ch in chunks]
+        else:
+            results = [f.result() for f in [self.executor.submit(_batch_chunk, ch) for ch in chunks]]
+        f = np.concatenate([r[0] for r in results])
+        self.n_failures += int(sum(r[1] for r in results))
+        self.n_fallback += int(sum(r[2] for r in results))
+        f = np.where(np.isfinite(f), f, self.penalty)
+        self.history.extend(np.column_stack([nb, x[1], x[2], x[3], f]).tolist())
+        self.n_calls += 1
+        self.wall_s += time.perf_counter() - t0
+        return f
+
+    @property
+    def n_evaluations(self):
+        return len(self.history)
+
+    def best_so_far(self):
+        """Running minimum of the objective over the evaluations, shape (n_evaluations,)."""
+        if not self.history:
+            return np.array([])
+        return np.minimum.accumulate(np.asarray(self.history)[:, 4])
+
+
+def _batch_chunk(args):
+    """(touchdown speeds, number of failures, number of fallback designs) for one chunk."""
+    nb, R, c, th, scenario, rtol = args
+    try:
+        out = simulate_batch(nb, R, c, th, scenario, rtol=rtol)
+        return np.asarray(out["touchdown_speed_m_s"], dtype=float), 0, int(np.sum(out["fallback"]))
+    except (ValueError, RuntimeError):
+        # one bad design must not sink the population: evaluate one by one
+        f = np.full(len(R), np.nan)
+        fails = 0
+        for k in range(len(R)):
+            try:
+                d = Design(nb=int(nb[k]), radius_m=float(R[k]), chord_m=float(c[k]),
+                           theta_rad=float(th[k]))
+                f[k] = simulate_descent(d, scenario, rtol=rtol).summary["touchdown_speed_m_s"]
+            except (ValueError, RuntimeError):
+                fails += 1
+        return f, fails, 0
+
+
+class GAProgress:
+    """``callback`` for differential_evolution: a tqdm bar over generations with the best value,
+    and the per-generation record (best x, best f, population spread) for the convergence plot."""
+
+    def __init__(self, maxiter, evaluator=None, enabled=True):
+        self.bar = _progress(maxiter, "GA generations", enabled)
+        self.evaluator = evaluator
+        self.generations = []
+
+    def __call__(self, intermediate_result=None, *args, **kw):
+        r = intermediate_result
+        x = np.asarray(getattr(r, "x", r), dtype=float)
+        fun = float(getattr(r, "fun", np.nan))
+        pop_e = getattr(r, "population_energies", None)
+        rec = dict(generation=len(self.generations) + 1, best_f=fun, best_x=x.tolist(),
+                   n_evaluations=None if self.evaluator is None else self.evaluator.n_evaluations)
+        if pop_e is not None:
+            pe = np.asarray(pop_e, dtype=float)
+            rec.update(pop_mean=float(np.mean(pe)), pop_std=float(np.std(pe)))
+        self.generations.append(rec)
+        self.bar.set_postfix_str(f"best {fun:.4f} m/s", refresh=False)
+        self.bar.update(1)
+        return False
+
+    def close(self):
+        self.bar.close()
+
+
+# --------------------------------------------------------------------------------------------
+# optional components of other issues (FMU co-simulation, optimal flare)
+# --------------------------------------------------------------------------------------------
+def _repo_root():
+    here = Path(__file__).resolve()
+    for p in here.parents:
+        if (p / "pyproject.toml").exists():
+            return p
+    return here.parents[2]
+
+
+def cosimulation_status(fmu_dir=None):
+    """(available: bool, reason: str, module or None): is ``autorotation.master`` importable and
+    are there FMUs in ``fmu_dir`` (default: the repository's fmus/)?"""
+    fmu_dir = Path(fmu_dir) if fmu_dir is not None else _repo_root() / "fmus"
+    try:
+        import importlib
+
+        master = importlib.import_module("autorotation.master")
+    except Exception as exc:  # noqa: BLE001 - report any import problem
+        return False, f"autorotation.master not importable ({type(exc).__name__}: {exc})", None
+    fmus = sorted(fmu_dir.glob("*.fmu")) if fmu_dir.is_dir() else []
+    if not fmus:
+        return False, f"no FMUs in {fmu_dir}", master
+    return True, f"autorotation.master with {[f.name for f in fmus]}", master
+
+
+def flare_status():
+    """(available: bool, reason: str, module or None) for ``autorotation.flare``."""
+    try:
+        import importlib
+
+        flare = importlib.import_module("autorotation.flare")
+    except Exception as exc:  # noqa: BLE001
+        return False, f"autorotation.flare not importable ({type(exc).__name__}: {exc})", None
+    return True, "autorotation.flare importable", flare
+
+
+# --------------------------------------------------------------------------------------------
+# results JSON
+# --------------------------------------------------------------------------------------------
+def to_jsonable(obj):
+    """Plain-JSON form: numpy scalars/arrays -> Python, tuples -> lists, non-finite -> None,
+    dataclasses -> dicts, Paths -> strings."""
+    if is_dataclass(obj) and not isinstance(obj, type):
+        return to_jsonable(asdict(obj))
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple, set)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        x = float(obj)
+        return x if math.isfinite(x) else None
+    if isinstance(obj, Path):
+        return str(obj)
+    return obj
+
+
+def _git_commit():
+    try:
+        return subprocess.run(["git", "rev-parse", "HEAD"], cwd=_repo_root(), capture_output=True,
+                              text=True, timeout=5).stdout.strip() or None
+    except Exception:  # noqa: BLE001
+        return None
+
+
+def write_results(path, study, parameters, results, wall_time_s=None):
+    """Write ``{"study", "parameters", "results", "meta"}`` as JSON to ``path``; returns the path.
+
+    meta: UTC time, wall time of the study, autorotation version, git commit, Python, platform.
+    """
+    from . import __version__
+
+    doc = dict(
+        study=study,
+        parameters=to_jsonable(parameters),
+        results=to_jsonable(results),
+        meta=dict(written_utc=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+                  wall_time_s=None if wall_time_s is None else float(wall_time_s),
+                  autorotation_version=__version__, git_commit=_git_commit(),
+                  python=platform.python_version(), platform=platform.platform()),
+    )
+    p = Path(path)
+    tmp = p.with_name(p.name + ".tmp")
+    tmp.write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n")
+    tmp.replace(p)
+    return str(p)
+
+
+class Timer:
+    """``with Timer() as t: ...; t.s`` -- wall time in seconds."""
+
+    def __enter__(self):
+        self.t0 = time.perf_counter()
+        self.s = 0.0
+        return self
+
+    def __exit__(self, *exc):
+        self.s = time.perf_counter() - self.t0
+        return False

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from .batch_ode import integrate_independent
 from .atmosphere import get_atmosphere, MODELS as ATMOSPHERE_MODELS
 from .body import Stage, stage_drag, vertical_acceleration
 from .inflow import check_inflow_model
@@ -331,17 +332,20 @@ def simulate_fixed_step(design: Design = Design(), scenario: Scenario = Scenario
 
 def simulate_batch(nb, radius_m, chord_m, theta_rad, scenario: Scenario = Scenario(),
                    rtol: float = 1e-5, root_cutout_m: float = 0.1, n_sections: int = 20,
-                   n_samples: int = 400, method: str = "BDF") -> dict:
+                   ) -> dict:
     """Simulate N designs at once (arrays of shape (N,) for nb, R, c, theta) through the same rates.
 
-    Free fall: one ``solve_ivp`` in time over the 3N stacked states up to t_deploy.  Deployed
-    flight: the height is the independent variable, so that every design lands at once with no
-    per-design event: with s in [1, 0] mapping h = h_end + s (h_start - h_end) over each segment
-    (deploy -> flare height -> ground), the states (t, v, omega) obey
-        dt/ds = -(h_start - h_end)/v,  dv/ds = (dv/dt)(dt/ds),  d omega/ds = (d omega/dt)(dt/ds),
-    which is valid while the stage descends (v > 0, always true in autorotation; a design whose v
-    drops below 0.2 m/s is re-run by :func:`simulate_descent` and marked in ``fallback``).
-    The maxima (max_decel) are taken over ``n_samples`` dense-output samples per segment.
+    Free fall: one ``solve_ivp`` in time over the 2N stacked states up to t_deploy.  Deployed
+    flight: the height is the independent variable, so that every design ends its segment at the
+    same value with no per-design event: with sigma in [0, 1] mapping
+    h = h_end + (1 - sigma)(h_start - h_end) over each segment (deploy -> flare height -> ground),
+    the states (t, v, omega) obey
+        dt/dsigma = (h_start - h_end)/v,  dv/dsigma = (dv/dt)(dt/dsigma),  d omega/dsigma = ...,
+    valid while the stage descends (v > 0, always true in autorotation; a design whose v drops
+    below 0.2 m/s is re-run by :func:`simulate_descent` and marked in ``fallback``).  Each design
+    keeps its own adaptive Dormand-Prince step (:mod:`autorotation.batch_ode`), all designs share
+    each vectorised rate evaluation.  max_decel is the maximum over the accepted steps (they
+    cluster at the peaks; within ~1 % of the fast path's sampled maximum).
 
     Returns a dict of (N,) arrays: touchdown_speed_m_s, touchdown_time_s, deploy_height_m,
     deploy_speed_m_s, omega_touchdown_rad_s, max_decel_m_s2, total_mass_kg, fallback (bool).
@@ -372,36 +376,28 @@ def simulate_batch(nb, radius_m, chord_m, theta_rad, scenario: Scenario = Scenar
     bounds = [(h_dep, np.zeros(n) if sc.flare_height_m is None else np.full(n, sc.flare_height_m), th)]
     if sc.flare_height_m is not None:
         bounds.append((np.full(n, sc.flare_height_m), np.zeros(n), np.full(n, sc.flare_theta_rad)))
-    z = np.concatenate([np.full(n, sc.t_deploy_s), v_dep, np.zeros(n)])
-    # each design's (t, v, omega) couple only among themselves: a block-diagonal Jacobian, so the
-    # implicit integrator's finite-difference Jacobian costs 3 rate evaluations, whatever N
-    from scipy.sparse import identity, kron
-
-    pattern = kron(np.ones((3, 3)), identity(n), format="csc")
+    z = np.column_stack([np.full(n, sc.t_deploy_s), v_dep, np.zeros(n)])
     min_v = np.full(n, np.inf)
     max_av = np.full(n, -np.inf)
     for h_start, h_end, theta in bounds:
-        span = h_start - h_end
+        def make_fun(idx, h_start=h_start, h_end=h_end, theta=theta):
+            sub = DescentModel(geom.subset(idx), sc) if len(idx) < n else model
+            span, h_e, th_i = (h_start - h_end)[idx], h_end[idx], theta[idx]
 
-        def rhs(s, z, h_start=h_start, h_end=h_end, span=span, theta=theta):
-            v, w = z[n:2 * n], z[2 * n:]
-            _, dv, dw = model.rates(h_end + s * span, v, w, theta, True)
-            dt_ds = -span / np.maximum(v, 0.2)
-            return np.concatenate([dt_ds, dv * dt_ds, dw * dt_ds])
+            def fun(sigma, z):  # sigma = 1 - s runs 0 -> 1 from h_start down to h_end
+                v, w = z[:, 1], z[:, 2]
+                _, dv, dw = sub.rates(h_e + (1.0 - sigma) * span, v, w, th_i, True)
+                dt_ds = span / np.maximum(v, 0.2)
+                return np.column_stack([dt_ds, dv * dt_ds, dw * dt_ds])
+            return fun
 
-        sol = solve_ivp(rhs, (1.0, 0.0), z, method=method, rtol=rtol, atol=rtol, dense_output=True,
-                        **({} if method in ("RK45", "RK23", "DOP853") else {"jac_sparsity": pattern}))
-        if sol.status != 0:
-            raise RuntimeError(f"batch integration failed: {sol.message}")
-        # maxima over the solver's own steps (they cluster at the peaks) and a uniform sampling
-        ss = np.concatenate([np.linspace(1.0, 0.0, n_samples), sol.t])
-        zs = np.concatenate([sol.sol(ss[:n_samples]), sol.y], axis=1)
-        h_s = h_end[:, None] + ss[None, :] * span[:, None]
-        v_s, w_s = zs[n:2 * n], zs[2 * n:]
-        _, dv_s, _ = model.rates(h_s.T, v_s.T, w_s.T, theta, True)
-        max_av = np.maximum(max_av, np.max(-dv_s, axis=0))
-        min_v = np.minimum(min_v, np.min(v_s, axis=1))
-        z = sol.y[:, -1]
+        def track(idx, sigma, z, f):
+            np.minimum.at(min_v, idx, z[:, 1])
+            np.maximum.at(max_av, idx, -f[:, 1] / f[:, 0])  # a_v = -dv/dt = -(dv/ds)/(dt/ds)
+
+        z = integrate_independent(make_fun(np.arange(n)), make_fun, z, rtol=rtol, atol=rtol,
+                                  on_accept=track)
+    z = z.T.ravel()
     out = dict(
         touchdown_time_s=z[:n].copy(), touchdown_speed_m_s=z[n:2 * n].copy(),
         omega_touchdown_rad_s=z[2 * n:].copy(), deploy_height_m=h_dep, deploy_speed_m_s=v_dep,

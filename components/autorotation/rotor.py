@@ -48,7 +48,7 @@ def blade_element_loads(U_P, omega, theta, rho, mu, nb, chord, x, dx, polar_fn, 
     U = xp.sqrt(U_P * U_P + U_T * U_T)
     phi = xp.arctan2(U_P, U_T)
     alpha = phi + theta
-    Re = rho * U * chord / mu
+    Re = xp.maximum(rho * U * chord / mu, 1.0)  # U = 0 (rotor at rest in still air): no load anyway
     cl, cd = polar_fn(alpha, Re)
     q = (0.5 * nb) * rho * chord * dx * U
     dT = q * (cl * U_T + cd * U_P)
@@ -106,6 +106,11 @@ class RotorGeometry:
         if isinstance(n_sections, bool) or int(n_sections) != n_sections or int(n_sections) < 1:
             raise ValueError(f"n_sections must be an integer >= 1, got {n_sections!r}")
         return cls(nb_a, R, c, r0, int(n_sections))
+
+    def subset(self, idx) -> "RotorGeometry":
+        """The rotors ``idx`` of a batch of N."""
+        return RotorGeometry(self.nb[idx], self.radius_m[idx], self.chord_m[idx],
+                             self.root_cutout_m[idx], self.n_sections)
 
     # --- derived geometry (cheap; cached by the Rotor that owns it) ------------------------
     @property

@@ -1,0 +1,142 @@
+"""Descent simulation: the paper's qualitative findings, convergence, batch mode, CLI, bad input."""
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from autorotation.cli import main as cli_main
+from autorotation.descent import (Design, Scenario, simulate_batch, simulate_descent,
+                                  simulate_fixed_step)
+
+GA = Design()  # paper table 1
+
+
+@pytest.fixture(scope="module")
+def ga():
+    return simulate_descent(GA, Scenario(), rtol=1e-7)
+
+
+def test_deploy_state_of_the_freefall(ga):
+    s = ga.summary
+    # 3.09 s of free fall from 3000 m: v ~ g t, h ~ h0 - g t^2/2 (drag < 1 % of weight)
+    assert 0.99 * 9.82 * 3.09 < s["deploy_speed_m_s"] < 9.82 * 3.09
+    assert s["deploy_height_m"] == pytest.approx(3000 - 0.5 * 9.82 * 3.09 ** 2, abs=0.5)
+
+
+def test_two_acceleration_peaks_with_the_blade_fully_stalled_between(ga):
+    peaks = ga.summary["a_v_peaks"]
+    assert len(peaks) == 2, peaks
+    (t1, a1), (t2, a2) = peaks
+    assert a1 > 0 and a2 > 0 and t2 - t1 > 30.0
+    tb = ga.table
+    between = (tb["t"] > t1 + 5) & (tb["t"] < t2 - 10)
+    assert np.all(tb["stalled_fraction"][between] > 0.999)  # fully stalled (paper 2.2.2)
+    end = tb["t"] > tb["t"][-1] - 5
+    assert np.all(tb["stalled_fraction"][end] < 0.5)  # partially stalled at the end
+
+
+def test_terminal_state_is_steady_autorotation(ga):
+    """Before the ground: Q ~ 0 (a_ang ~ 0) and T + D ~ W (a_v ~ 0), section 2.1."""
+    tb = ga.table
+    last = tb["t"] > tb["t"][-1] - 20
+    assert np.max(np.abs(tb["a_ang"][last])) < 0.05 * ga.summary["max_a_ang_rad_s2"]
+    assert np.max(np.abs(tb["a_v"][last])) < 0.01 * 9.81
+
+
+def test_small_rotor_cannot_decelerate_and_heavy_rotor_is_worse():
+    r04 = simulate_descent(Design(radius_m=0.4)).summary
+    r2 = simulate_descent(Design(radius_m=2.0)).summary
+    r3 = simulate_descent(Design(radius_m=3.0)).summary
+    assert r04["touchdown_speed_m_s"] > 3 * r2["touchdown_speed_m_s"]
+    assert r3["touchdown_speed_m_s"] > r2["touchdown_speed_m_s"]  # weight penalty (paper 3.2.1)
+
+
+def test_theta_above_which_the_blade_stays_stalled():
+    """Paper 3.2.3: above a pitch the blades never leave the fully stalled state (no 2nd peak)."""
+    n_peaks = {th: len(simulate_descent(Design.from_deg(th)).summary["a_v_peaks"])
+               for th in (-4.0, -3.0, -2.0)}
+    assert n_peaks[-4.0] >= 2 and n_peaks[-3.0] >= 2
+    assert n_peaks[-2.0] == 1
+    stalled = simulate_descent(Design.from_deg(-2.0)).summary["touchdown_speed_m_s"]
+    assert stalled > 1.5 * simulate_descent(Design.from_deg(-3.0)).summary["touchdown_speed_m_s"]
+
+
+def test_touchdown_speed_converges_as_tolerance_tightens():
+    ref = simulate_descent(GA, rtol=1e-9).summary["touchdown_speed_m_s"]
+    errs = [abs(simulate_descent(GA, rtol=r).summary["touchdown_speed_m_s"] - ref)
+            for r in (1e-4, 1e-6)]
+    assert errs[1] < errs[0] and errs[1] < 1e-4
+
+
+def test_fixed_step_thesis_scheme_converges_to_the_adaptive_solution(ga):
+    ref = ga.summary["touchdown_time_s"]
+    e1 = abs(simulate_fixed_step(GA, dt=0.1)["touchdown_time_s"] - ref)
+    e2 = abs(simulate_fixed_step(GA, dt=0.025)["touchdown_time_s"] - ref)
+    assert e2 < e1 / 2.5  # first order: ~4x smaller for a 4x smaller step
+    assert e1 < 0.5  # s, and it converges to the adaptive solution
+
+
+def test_flare_lowers_touchdown_speed_at_higher_load(ga):
+    fl = simulate_descent(GA, Scenario().with_flare(20.0, 0.0)).summary
+    assert fl["touchdown_speed_m_s"] < 0.8 * ga.summary["touchdown_speed_m_s"]
+    assert fl["flare_start_time_s"] is not None
+    assert fl["max_g"] > ga.summary["max_g"]
+
+
+def test_momentum_inflow_model_runs_and_stays_close_to_paper_inflow(ga):
+    m = simulate_descent(GA, Scenario(inflow="momentum")).summary
+    assert m["touchdown_speed_m_s"] == pytest.approx(ga.summary["touchdown_speed_m_s"], rel=0.05)
+
+
+def test_batch_mode_matches_single_descents():
+    nb = np.array([3, 4, 5]); R = np.array([1.5, 1.9213, 2.2]); c = np.array([0.08, 0.0926, 0.1])
+    th = np.radians([-3.5, -2.8123, -4.0])
+    out = simulate_batch(nb, R, c, th, rtol=1e-7)
+    for i in range(3):
+        s = simulate_descent(Design(nb=int(nb[i]), radius_m=R[i], chord_m=c[i], theta_rad=th[i]),
+                             rtol=1e-8).summary
+        assert out["touchdown_speed_m_s"][i] == pytest.approx(s["touchdown_speed_m_s"], rel=1e-4)
+        assert out["touchdown_time_s"][i] == pytest.approx(s["touchdown_time_s"], rel=1e-4)
+        assert out["total_mass_kg"][i] == pytest.approx(s["total_mass_kg"], rel=1e-12)
+
+
+@pytest.mark.parametrize("kw,name", [(dict(radius_m=0.0), "radius_m"), (dict(theta_rad=1.0), "theta"),
+                                     (dict(n_sections=-3), "n_sections")])
+def test_bad_design_rejected(kw, name):
+    with pytest.raises(ValueError, match=name):
+        simulate_descent(Design(**kw))
+
+
+@pytest.mark.parametrize("kw,name", [(dict(h0_m=250_000.0), "h0_m"), (dict(h0_m=-5.0), "h0_m"),
+                                     (dict(inflow="vortex"), "inflow"), (dict(t_deploy_s=-1.0), "t_deploy_s"),
+                                     (dict(flare_height_m=5000.0), "flare_height_m")])
+def test_bad_scenario_rejected(kw, name):
+    with pytest.raises(ValueError, match=name):
+        simulate_descent(GA, Scenario(**kw))
+
+
+def test_cli_json_has_the_summary_fields(capsys):
+    assert cli_main(["descent", "--json", "--flare-height", "20"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for k in ("deploy_height_m", "deploy_speed_m_s", "touchdown_time_s", "touchdown_speed_m_s",
+              "max_decel_m_s2", "max_g", "omega_touchdown_rad_s", "cdr_max", "cdr_final", "total_mass_kg"):
+        assert math.isfinite(out[k]), k
+
+
+def test_cli_bad_input_is_one_line_exit_2():
+    p = subprocess.run([sys.executable, "-m", "autorotation.cli", "descent", "--radius", "-1"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2
+    assert p.stderr.strip().count("\n") == 0 and "radius_m" in p.stderr
+    assert "Traceback" not in p.stderr
+
+
+def test_cli_writes_csv_and_plot(tmp_path):
+    csv, png = tmp_path / "d.csv", tmp_path / "d.png"
+    assert cli_main(["descent", "--csv", str(csv), "--plot", str(png)]) == 0
+    data = np.genfromtxt(csv, delimiter=",", names=True)
+    assert data["h"][-1] == 0.0 and data["t"][0] == 0.0
+    assert png.stat().st_size > 10_000

@@ -1,0 +1,923 @@
+"""Co-simulation master over the three component FMUs (atmosphere, rotor, body) with fmpy.
+
+Each FMU is extracted once per process (cached by path, size and mtime) and instantiated through
+:class:`fmpy.fmi2.FMU2Slave` with a unique instance name, so several masters (and the nested master
+inside ``descent.fmu``) can coexist in one process.  Variable names, value references and types
+are read from each ``modelDescription.xml``; nothing is hard-coded but the names of the interface.
+
+Coupling (Gauss-Seidel, one communication step [t, t + H])::
+
+    atmosphere(h(t))                  -> rho, mu, g
+    rotor(V_c = v(t), rho, mu, theta, weight = m g, deployed)   integrates omega -> thrust, ...
+    body(thrust, rho, g, m_recovery)  integrates h, v            -> h(t + H), v(t + H)
+
+The order atmosphere -> rotor -> body gives every component the freshest values available: the
+atmosphere needs only h, known at t; the rotor needs the atmosphere at h(t) and the descent speed
+v(t); the body then gets the rotor's thrust at the *end* of the step (omega(t + H)), not the one
+of the previous step.  The only lag left is in V_c and in rho, mu, g, which are held at their
+values of time t over the step (zero-order hold; no input extrapolation).  The scheme is
+therefore first order in H, whatever the FMUs do inside: the local error of a step is O(H^2).
+
+Modes (:meth:`CoSimulation.run`):
+
+fixed step H
+    communication points t_k = k H (the step that contains the deployment time is cut so that
+    t_deploy is hit exactly; the grid then continues from there).  The flare switch happens at the
+    first communication point below the flare height (no location), the touchdown is interpolated
+    linearly between the last two points (or taken from the body's own interpolation).
+adaptive (default)
+    local error by step doubling: from the saved FMU states (fmi2GetFMUstate on all three) one
+    step H, then roll back (fmi2SetFMUstate) and two steps H/2.  The difference of the coupled
+    states (h, v, omega) is scaled componentwise by atol_i + rtol |y_i| and its max norm is the
+    error estimate ``err``.  err <= 1: accept the more accurate two-half-step solution (the FMUs
+    are already there).  err > 1: roll all three FMUs back and retry with a smaller H.  The next H
+    follows a PI controller (Gustafsson, Hairer & Wanner II.4 with k = 2, the order of the local
+    error of a first-order scheme)::
+
+        H_new = H min(fac_max, max(fac_min, 0.9 err^(-0.7/k) err_prev^(0.4/k)))
+
+    within [H_min, H_max], and with no growth right after a rejection.  Events:
+
+    * deployment, a time event: the step is shortened to land exactly on t_deploy;
+    * flare start, a state event h = h_flare: on a sign change of h - h_flare inside an accepted
+      step, roll back and locate the crossing by the Illinois (safeguarded secant) method on the
+      step length to |h - h_flare| <= 1 cm, accept that shortened step, then switch the rotor
+      input theta to the flare pitch;
+    * touchdown h = 0: located the same way to |h| <= 1 mm (if the body already stopped itself at
+      h = 0 inside a trial step, its own interpolated touchdown time and speed are used, i.e.
+      "interpolated exactly").
+
+    A component that answers fmi2Discard makes the master roll back and retry a shorter step
+    (down to H_min); fmi2Error / fmi2Fatal stop the run at once.  Either way the failure raises a
+    :class:`CosimError` that names the FMU, the simulation time and the FMU's own log message
+    (captured through a logger callback registered with fmpy).
+
+Results: a :class:`CosimResult`, a :class:`~autorotation.descent.DescentResult` whose table has
+the fast path's columns (one row per accepted communication point; the rotor's outputs at a point
+were computed with V_c and rho held from the start of the step ending there) and whose summary is
+:func:`autorotation.descent.summarise` plus the step statistics ``n_steps_accepted``,
+``n_steps_rejected``, ``n_fmu_steps`` (coupled steps, trial steps included) and ``wall_time_s``.
+"""
+from __future__ import annotations
+
+import atexit
+import collections
+import ctypes
+import itertools
+import math
+import os
+import shutil
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .descent import G0, Design, DescentResult, Scenario, summarise
+
+COMPONENTS = ("atmosphere", "rotor", "body")
+DEFAULT_RTOL = 1e-4
+FLARE_TOL_M = 0.01  # flare start located to 1 cm
+TOUCHDOWN_TOL_M = 0.001  # touchdown located to 1 mm
+_STATUS = ("ok", "warning", "discard", "error", "fatal", "pending")
+
+TABLE_COLUMNS = ("t", "h", "v", "a_v", "g_load", "omega", "a_ang", "thrust", "torque", "v_i", "U_P",
+                 "CdR", "lambda_axial", "stalled_fraction", "theta", "rho", "mu", "g", "stage_drag",
+                 "deployed")
+
+
+def default_fmu_dir() -> Path:
+    """``$AUTOROTATION_FMU_DIR`` if set, else the repository's ``fmus/`` directory."""
+    env = os.environ.get("AUTOROTATION_FMU_DIR")
+    if env:
+        return Path(env)
+    return Path(__file__).resolve().parents[2] / "fmus"
+
+
+class CosimError(RuntimeError):
+    """A component FMU failed: ``fmu`` (name), ``time`` (s), ``function``, ``status``, ``log``."""
+
+    def __init__(self, fmu: str, time_s: float, function: str, status: int, log: str):
+        label = _STATUS[status] if 0 <= status < len(_STATUS) else str(status)
+        detail = f": {log}" if log else " (the FMU logged no message)"
+        super().__init__(f"{fmu}.fmu returned fmi2{label.capitalize()} from {function} at "
+                         f"t = {time_s:.6g} s{detail}")
+        self.fmu, self.time, self.function, self.status, self.log = fmu, time_s, function, status, log
+
+
+# --------------------------------------------------------------------------------------------
+# FMU handling
+# --------------------------------------------------------------------------------------------
+_EXTRACTED: dict = {}
+_INSTANCE_COUNTER = itertools.count(1)
+
+
+def _cleanup_extracted():
+    for d in _EXTRACTED.values():
+        shutil.rmtree(d, ignore_errors=True)
+    _EXTRACTED.clear()
+
+
+atexit.register(_cleanup_extracted)
+
+
+def _extract_once(path: Path) -> str:
+    from fmpy import extract
+
+    st = path.stat()
+    key = (str(path.resolve()), st.st_size, st.st_mtime_ns)
+    d = _EXTRACTED.get(key)
+    if d is None or not os.path.isdir(d):
+        d = extract(str(path))
+        _EXTRACTED[key] = d
+    return d
+
+
+class _LogSink:
+    """The fmi2 logger callback (through fmpy's varargs proxy), shared by a master's instances."""
+
+    def __init__(self, maxlen=200, echo=None):
+        from fmpy.fmi1 import calloc, free
+        from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                               fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+
+        self.messages = collections.deque(maxlen=maxlen)  # (instance, status, category, message)
+        self.echo = echo
+        cb = fmi2CallbackFunctions()
+        self._logger = fmi2CallbackLoggerTYPE(self._log)  # keep references alive
+        cb.logger = self._logger
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        try:
+            from fmpy.logging import addLoggerProxy
+
+            addLoggerProxy(ctypes.byref(cb))
+        except Exception:  # pragma: no cover - fmpy without its compiled proxy
+            pass
+        self.callbacks = cb
+
+    def _log(self, env, instance, status, category, message):
+        dec = lambda b: b.decode("utf-8", "replace") if isinstance(b, bytes) else (b or "")
+        rec = (dec(instance), int(status), dec(category), dec(message))
+        self.messages.append(rec)
+        if self.echo is not None:
+            self.echo(*rec)
+
+    def last_for(self, instance: str, min_status: int = 0) -> str:
+        for inst, st, _, msg in reversed(self.messages):
+            if inst == instance and st >= min_status:
+                return " | ".join(line.strip() for line in msg.splitlines() if line.strip())
+        return ""
+
+
+class Component:
+    """One FMU instance: typed, name-addressed access plus fast pre-built ctypes paths."""
+
+    def __init__(self, name: str, path: Path, sink: _LogSink, master_clock):
+        from fmpy import read_model_description
+        from fmpy.fmi2 import FMU2Slave
+
+        self.name = name
+        self.path = Path(path)
+        if not self.path.is_file():
+            raise FileNotFoundError(f"{name}.fmu not found at {self.path}")
+        self.md = read_model_description(str(self.path))
+        if self.md.coSimulation is None:
+            raise ValueError(f"{self.path} is not a co-simulation FMU")
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.instance_name = f"{name}#{next(_INSTANCE_COUNTER)}"
+        self._sink = sink
+        self._clock = master_clock  # callable -> current master time, for error messages
+        unzip = _extract_once(self.path)
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=unzip,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier,
+                             instanceName=self.instance_name)
+        self._alive = False
+        try:
+            self.fmu.instantiate(callbacks=sink.callbacks, loggingOn=True)
+        except Exception as e:
+            raise CosimError(name, 0.0, "fmi2Instantiate", 3,
+                             sink.last_for(self.instance_name) or str(e)) from None
+        self._alive = True
+        self.c = self.fmu.component
+        f = self.fmu._functions  # raw ctypes functions (argtypes set by fmpy), no Python wrapper
+        self._doStep = f["fmi2DoStep"]
+        self._setReal, self._getReal = f["fmi2SetReal"], f["fmi2GetReal"]
+        self._setBoolean, self._getBoolean = f["fmi2SetBoolean"], f["fmi2GetBoolean"]
+        self._getState, self._setState = f["fmi2GetFMUstate"], f["fmi2SetFMUstate"]
+        self._freeState = f["fmi2FreeFMUstate"]
+        self.can_get_set_state = bool(self.md.coSimulation.canGetAndSetFMUstate)
+
+    # --- checked call -------------------------------------------------------------------
+    def check(self, status, function, t=None):
+        if status > 1:  # discard, error, fatal, pending
+            raise CosimError(self.name, self._clock() if t is None else t, function, int(status),
+                             self._sink.last_for(self.instance_name, 1))
+
+    def has(self, name):
+        return name in self.vars
+
+    def _var(self, name):
+        try:
+            return self.vars[name]
+        except KeyError:
+            raise ValueError(f"{self.name}.fmu has no variable {name!r} "
+                             f"(it has: {', '.join(self.vars)})") from None
+
+    # --- name-addressed access (setup, not the hot path) ----------------------------------
+    def set(self, name, value):
+        from fmpy.fmi2 import fmi2Boolean, fmi2Integer, fmi2Real, fmi2String, fmi2ValueReference
+
+        v = self._var(name)
+        vr = (fmi2ValueReference * 1)(v.valueReference)
+        f = self.fmu._functions
+        if v.type == "Real":
+            st = f["fmi2SetReal"](self.c, vr, 1, (fmi2Real * 1)(float(value)))
+        elif v.type in ("Integer", "Enumeration"):
+            st = f["fmi2SetInteger"](self.c, vr, 1, (fmi2Integer * 1)(int(value)))
+        elif v.type == "Boolean":
+            st = f["fmi2SetBoolean"](self.c, vr, 1, (fmi2Boolean * 1)(bool(value)))
+        else:
+            st = f["fmi2SetString"](self.c, vr, 1, (fmi2String * 1)(str(value).encode("utf-8")))
+        self.check(st, f"fmi2Set{v.type}({name})")
+
+    def get(self, name):
+        v = self._var(name)
+        t = v.type
+        if t == "Real":
+            return self.fmu.getReal([v.valueReference])[0]
+        if t in ("Integer", "Enumeration"):
+            return self.fmu.getInteger([v.valueReference])[0]
+        if t == "Boolean":
+            return bool(self.fmu.getBoolean([v.valueReference])[0])
+        return self.fmu.getString([v.valueReference])[0]
+
+    # --- fast paths ------------------------------------------------------------------------
+    def real_port(self, names):
+        """Pre-built (vr array, value array) for a fixed list of Real variables."""
+        from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+
+        for n in names:
+            if self._var(n).type != "Real":
+                raise ValueError(f"{self.name}.fmu variable {n!r} is {self.vars[n].type}, not Real")
+        vrs = (fmi2ValueReference * len(names))(*[self.vars[n].valueReference for n in names])
+        return vrs, (fmi2Real * len(names))(), len(names), tuple(names)
+
+    def bool_port(self, names):
+        from fmpy.fmi2 import fmi2Boolean, fmi2ValueReference
+
+        vrs = (fmi2ValueReference * len(names))(*[self._var(n).valueReference for n in names])
+        return vrs, (fmi2Boolean * len(names))(), len(names), tuple(names)
+
+    def set_reals(self, port, values):
+        vrs, buf, n, _ = port
+        buf[:] = values
+        st = self._setReal(self.c, vrs, n, buf)
+        if st > 1:
+            self.check(st, "fmi2SetReal")
+
+    def get_reals(self, port):
+        vrs, buf, n, _ = port
+        st = self._getReal(self.c, vrs, n, buf)
+        if st > 1:
+            self.check(st, "fmi2GetReal")
+        return buf[:]
+
+    def set_bools(self, port, values):
+        vrs, buf, n, _ = port
+        buf[:] = [1 if x else 0 for x in values]
+        st = self._setBoolean(self.c, vrs, n, buf)
+        if st > 1:
+            self.check(st, "fmi2SetBoolean")
+
+    def get_bools(self, port):
+        vrs, buf, n, _ = port
+        st = self._getBoolean(self.c, vrs, n, buf)
+        if st > 1:
+            self.check(st, "fmi2GetBoolean")
+        return [bool(x) for x in buf]
+
+    def do_step(self, t, H):
+        st = self._doStep(self.c, t, H, 0)  # noSetFMUStatePriorToCurrentPoint = false: we roll back
+        if st > 1:
+            self.check(st, "fmi2DoStep", t)
+
+    def get_state(self):
+        from fmpy.fmi2 import fmi2FMUstate
+
+        s = fmi2FMUstate()
+        self.check(self._getState(self.c, ctypes.byref(s)), "fmi2GetFMUstate")
+        return s
+
+    def set_state(self, s):
+        self.check(self._setState(self.c, s), "fmi2SetFMUstate")
+
+    def free_state(self, s):
+        self._freeState(self.c, ctypes.byref(s))
+
+    # --- lifecycle -------------------------------------------------------------------------
+    def initialize(self, start_time=0.0, stop_time=None):
+        f = self.fmu
+        for fn, args in (("fmi2SetupExperiment", (False, 0.0, start_time, stop_time is not None,
+                                                  0.0 if stop_time is None else stop_time)),
+                         ("fmi2EnterInitializationMode", ()), ("fmi2ExitInitializationMode", ())):
+            self.check(f._functions[fn](self.c, *args), fn, start_time)
+
+    def free(self):
+        if self._alive:
+            self._alive = False
+            try:
+                self.fmu._functions["fmi2Terminate"](self.c)
+            finally:
+                self.fmu.freeInstance()
+
+
+# --------------------------------------------------------------------------------------------
+# the master
+# --------------------------------------------------------------------------------------------
+@dataclass
+class StepControl:
+    """Adaptive step-control settings (s, dimensionless)."""
+
+    rtol: float = DEFAULT_RTOL
+    atol: tuple = (None, None, None)  # (h m, v m/s, omega rad/s); None -> rtol in that unit
+    h_init: float = 0.05
+    h_min: float = 1e-5
+    h_max: float = 4.0
+    fac_min: float = 0.2
+    fac_max: float = 2.0
+    safety: float = 0.9
+    k: float = 2.0  # order of the local error (first-order coupling)
+
+    def validate(self):
+        if not (np.isfinite(self.rtol) and 1e-10 <= self.rtol <= 0.1):
+            raise ValueError(f"rtol must lie in [1e-10, 0.1], got {self.rtol!r}")
+        if not (0 < self.h_min <= self.h_init and self.h_min <= self.h_max):
+            raise ValueError(f"need 0 < h_min <= h_init and h_min <= h_max, got "
+                             f"{self.h_min}, {self.h_init}, {self.h_max}")
+        return self
+
+
+@dataclass
+class CosimResult(DescentResult):
+    """A :class:`DescentResult` plus the master's statistics (also merged into ``summary``)."""
+
+    stats: dict = field(default_factory=dict)
+
+
+@dataclass
+class _Snapshot:
+    states: tuple
+    cache: dict
+
+
+class CoSimulation:
+    """Master over atmosphere.fmu, rotor.fmu and body.fmu (module docstring).
+
+    ``fmu_dir`` holds the three FMUs (default :func:`default_fmu_dir`).  ``input_hook``, if given,
+    is called as ``input_hook(component, t, inputs)`` with the dict of inputs about to be set on a
+    component at the start of a step and may modify it (fault injection in tests).  Use as a
+    context manager or call :meth:`close`.
+
+    Incremental use (``descent.fmu``): :meth:`setup`, then :meth:`advance_to` (returns at the
+    requested time or at touchdown), :meth:`outputs`, :meth:`result`.  :meth:`run` does it all.
+    """
+
+    def __init__(self, design: Design = Design(), scenario: Scenario = Scenario(), fmu_dir=None,
+                 input_hook=None, log_echo=None):
+        self.design = design
+        self.design.geometry()  # validates
+        self.scenario = scenario.validate()
+        self.fmu_dir = Path(fmu_dir) if fmu_dir is not None else default_fmu_dir()
+        self.input_hook = input_hook
+        self.t = 0.0
+        self.sink = _LogSink(echo=log_echo)
+        self.comp = {}
+        try:
+            for name in COMPONENTS:
+                self.comp[name] = Component(name, self.fmu_dir / f"{name}.fmu", self.sink,
+                                            lambda: self.t)
+        except BaseException:
+            self.close()
+            raise
+        self._ready = False
+
+    # --- lifecycle --------------------------------------------------------------------------
+    def close(self):
+        for c in list(self.comp.values())[::-1]:
+            try:
+                c.free()
+            except Exception:
+                pass
+        self.comp = {}
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    def _parameters(self):
+        d, sc, st = self.design, self.scenario, self.scenario.stage
+        # (component, candidate FMU names, value, required)
+        return [
+            ("rotor", ("nb",), int(d.nb), True),
+            ("rotor", ("radius",), d.radius_m, True),
+            ("rotor", ("chord",), d.chord_m, True),
+            ("rotor", ("root_cutout",), d.root_cutout_m, False),
+            ("rotor", ("n_sections",), int(d.n_sections), False),
+            ("rotor", ("inflow",), sc.inflow, False),
+            ("rotor", ("t_deploy",), sc.t_deploy_s, False),
+            ("rotor", ("theta",), d.theta_rad, False),
+            ("atmosphere", ("model", "atmosphere"), sc.atmosphere, False),
+            ("body", ("h0",), sc.h0_m, True),
+            ("body", ("v0",), sc.v0_m_s, False),
+            ("body", ("m_stage", "stage_mass", "mass_stage"), st.mass_kg, False),
+            ("body", ("length", "stage_length", "length_stage"), st.length_m, False),
+            ("body", ("diameter", "stage_diameter", "diameter_stage"), st.diameter_m, False),
+        ]
+
+    def setup(self, stop_time=None):
+        """Set parameters, initialise the three FMUs, read the initial state (t = 0)."""
+        for cname, names, value, required in self._parameters():
+            c = self.comp[cname]
+            hit = [n for n in names if c.has(n) and c.vars[n].causality == "parameter"]
+            if not hit:
+                if cname == "atmosphere" and value == "thesis":
+                    continue
+                if required or (cname == "rotor" and names[0] == "inflow" and value != "paper") \
+                        or (cname == "atmosphere" and value != "thesis"):
+                    raise ValueError(f"{cname}.fmu has no parameter {names[0]!r} needed for "
+                                     f"{value!r}")
+                continue
+            c.set(hit[0], value)
+        for c in self.comp.values():
+            c.initialize(0.0, stop_time)
+        atm, rot, bod = self.comp["atmosphere"], self.comp["rotor"], self.comp["body"]
+        # ports
+        self._atm_in = atm.real_port(["h"])
+        self._atm_out = atm.real_port(["rho", "mu", "g"])
+        rin = ["V_c", "rho", "mu", "theta", "weight"]
+        self._rot_in = rot.real_port([n for n in rin if rot.has(n)])
+        self._rot_dep = rot.bool_port(["deployed"]) if rot.has("deployed") and \
+            rot.vars["deployed"].type == "Boolean" else None
+        self._rot_dep_real = rot.real_port(["deployed"]) if rot.has("deployed") and \
+            rot.vars["deployed"].type == "Real" else None
+        rout = ["omega", "thrust", "torque", "domega_dt", "v_i", "U_P", "CdR", "lambda_axial",
+                "stalled_fraction"]
+        self._rot_out = rot.real_port([n for n in rout if rot.has(n)])
+        self._rot_const = rot.real_port([n for n in ("m_recovery", "I_rotor") if rot.has(n)])
+        bin_ = [n for n in ("thrust", "rho", "g", "m_recovery") if bod.has(n)]
+        self._bod_in = bod.real_port(bin_)
+        bout = [n for n in ("h", "v", "a_v", "stage_drag", "touchdown_speed", "touchdown_time")
+                if bod.has(n)]
+        self._bod_out = bod.real_port(bout)
+        self._bod_td = None
+        if bod.has("touched_down"):
+            self._bod_td = (bod.bool_port(["touched_down"]) if bod.vars["touched_down"].type ==
+                            "Boolean" else bod.real_port(["touched_down"]))
+        const = dict(zip(self._rot_const[3], rot.get_reals(self._rot_const)))
+        self.m_recovery = const.get("m_recovery", float(self.design.geometry().recovery_mass_kg))
+        self.mass_kg = self.scenario.stage.mass_kg + self.m_recovery
+        if self.scenario.flare_height_m is not None and not rot.has("theta"):
+            raise ValueError("rotor.fmu has no input 'theta': the flare cannot be commanded")
+        self.t = 0.0
+        self.theta = self.design.theta_rad
+        self.deployed = self.scenario.t_deploy_s <= 0.0
+        self.flare_t = None
+        self.landed = False
+        self.touchdown = None  # (t, v) once landed
+        self.cache = self._read_body({})
+        self.cache.update(zip(self._rot_out[3], rot.get_reals(self._rot_out)))
+        self.cache.setdefault("omega", 0.0)
+        self.cache["rho"], self.cache["mu"], self.cache["g"] = (math.nan,) * 3
+        self.rows = []
+        self.n_accepted = self.n_rejected = self.n_coupled = 0
+        self._record()
+        self._ready = True
+        return self
+
+    # --- one coupled step -------------------------------------------------------------------
+    def _read_body(self, out):
+        bod = self.comp["body"]
+        out.update(zip(self._bod_out[3], bod.get_reals(self._bod_out)))
+        if self._bod_td is not None:
+            port = self._bod_td
+            vals = bod.get_bools(port) if port[1]._type_.__name__ != "c_double" else \
+                bod.get_reals(port)
+            out["touched_down"] = bool(vals[0])
+        else:
+            out["touched_down"] = False
+        return out
+
+    def _hook(self, cname, t, names, values):
+        d = dict(zip(names, values))
+        self.input_hook(cname, t, d)
+        return [d[n] for n in names]
+
+    def _coupled_step(self, t, H):
+        """Gauss-Seidel step [t, t + H] from the state in ``self.cache``; updates the cache."""
+        c = self.cache
+        atm, rot, bod = self.comp["atmosphere"], self.comp["rotor"], self.comp["body"]
+        hook = self.input_hook
+        self.n_coupled += 1
+        # 1. atmosphere at h(t)
+        vals = [c["h"]]
+        if hook:
+            vals = self._hook("atmosphere", t, self._atm_in[3], vals)
+        atm.set_reals(self._atm_in, vals)
+        atm.do_step(t, H)
+        rho, mu, g = atm.get_reals(self._atm_out)
+        c["rho"], c["mu"], c["g"] = rho, mu, g
+        c["h_atm"] = c["h"]
+        # 2. rotor with V_c = v(t), theta, weight, deployment flag
+        src = {"V_c": c["v"], "rho": rho, "mu": mu, "theta": self.theta,
+               "weight": self.mass_kg * g}
+        vals = [src[n] for n in self._rot_in[3]]
+        if hook:
+            vals = self._hook("rotor", t, self._rot_in[3], vals)
+        rot.set_reals(self._rot_in, vals)
+        if self._rot_dep is not None:
+            rot.set_bools(self._rot_dep, [self.deployed])
+        elif self._rot_dep_real is not None:
+            rot.set_reals(self._rot_dep_real, [1.0 if self.deployed else 0.0])
+        rot.do_step(t, H)
+        c.update(zip(self._rot_out[3], rot.get_reals(self._rot_out)))
+        # 3. body with the fresh thrust
+        src = {"thrust": c.get("thrust", 0.0), "rho": rho, "g": g, "m_recovery": self.m_recovery}
+        vals = [src[n] for n in self._bod_in[3]]
+        if hook:
+            vals = self._hook("body", t, self._bod_in[3], vals)
+        bod.set_reals(self._bod_in, vals)
+        bod.do_step(t, H)
+        self._read_body(c)
+
+    # --- snapshots ----------------------------------------------------------------------------
+    def _snapshot(self):
+        return _Snapshot(tuple(c.get_state() for c in self.comp.values()), dict(self.cache))
+
+    def _restore(self, snap):
+        for c, s in zip(self.comp.values(), snap.states):
+            c.set_state(s)
+        self.cache = dict(snap.cache)
+
+    def _free(self, snap):
+        for c, s in zip(self.comp.values(), snap.states):
+            c.free_state(s)
+
+    # --- recording ------------------------------------------------------------------------------
+    def _record(self):
+        c = self.cache
+        self.rows.append((self.t, c["h"], c["v"], c.get("a_v", math.nan), c.get("omega", 0.0),
+                          c.get("domega_dt", 0.0), c.get("thrust", 0.0), c.get("torque", 0.0),
+                          c.get("v_i", 0.0), c.get("U_P", c["v"]), c.get("CdR", 0.0),
+                          c.get("lambda_axial", 0.0), c.get("stalled_fraction", 1.0), self.theta,
+                          c["rho"], c["mu"], c["g"], c.get("stage_drag", 0.0),
+                          1.0 if self.deployed else 0.0))
+
+    def _fill_atmosphere(self):
+        """The newest row's rho, mu, g: the values at its own height, evaluated by the
+        atmosphere FMU at the start of the step that follows it (the last row gets one extra,
+        harmless atmosphere step)."""
+        r = self.rows[-1]
+        if not math.isnan(r[14]):
+            return
+        c = self.cache
+        if c.get("h_atm") != r[1]:
+            atm = self.comp["atmosphere"]
+            atm.set_reals(self._atm_in, [max(r[1], 0.0)])
+            atm.do_step(self.t, 1e-6)
+            c["rho"], c["mu"], c["g"] = atm.get_reals(self._atm_out)
+        self.rows[-1] = r[:14] + (c["rho"], c["mu"], c["g"]) + r[17:]
+
+    def _y(self, c=None):
+        c = self.cache if c is None else c
+        return (c["h"], c["v"], c.get("omega", 0.0))
+
+    def _crossed(self, c):
+        """(event, g) of the first event crossed by state c: 'touchdown' or 'flare'."""
+        if c["touched_down"] or c["h"] <= 0.0:
+            return "touchdown"
+        if self.scenario.flare_height_m is not None and self.flare_t is None and \
+                c["h"] <= self.scenario.flare_height_m:
+            return "flare"
+        return None
+
+    def _event_g(self, event, c, t_end):
+        """Event function at the end of a trial step: h - h_event; below ground after the body
+        stopped itself, extrapolated linearly from its touchdown time (keeps the secant useful)."""
+        if event == "flare":
+            return c["h"] - self.scenario.flare_height_m
+        if c["touched_down"] and "touchdown_time" in c:
+            return min(c["h"], 0.0) - max(c.get("touchdown_speed", c["v"]), 0.1) * \
+                max(t_end - c["touchdown_time"], 0.0)
+        return c["h"]
+
+    # --- main loops -------------------------------------------------------------------------------
+    def _deploy_limit(self, t, H):
+        td = self.scenario.t_deploy_s
+        if not self.deployed and t + H >= td - 1e-12:
+            return td - t, True
+        return H, False
+
+    def _after_accept(self, hit_deploy):
+        self.n_accepted += 1
+        if hit_deploy:
+            self.t = self.scenario.t_deploy_s  # exactly
+            self.deployed = True
+
+    def run(self, fixed_step=None, control: StepControl | None = None, rtol=None) -> CosimResult:
+        """Simulate the whole descent; fixed communication step ``fixed_step`` (s) or adaptive
+        with ``control`` (or just ``rtol``)."""
+        t0 = time.perf_counter()
+        if not self._ready:
+            self.setup()
+        if fixed_step is not None:
+            if not (np.isfinite(fixed_step) and 1e-4 <= fixed_step <= 10.0):
+                raise ValueError(f"fixed step must lie in [1e-4, 10] s, got {fixed_step!r}")
+            self._run_fixed(float(fixed_step))
+        else:
+            control = control or StepControl()
+            if rtol is not None:
+                control = StepControl(**{**control.__dict__, "rtol": rtol})
+            self.control = control.validate()
+            self._H = control.h_init
+            self._err_prev = 1.0
+            while not self.landed:
+                self.advance_to(math.inf)
+        return self.result(wall_time_s=time.perf_counter() - t0,
+                           mode="fixed" if fixed_step is not None else "adaptive",
+                           fixed_step=fixed_step)
+
+    def _run_fixed(self, H):
+        prev = None
+        while not self.landed:
+            step, hit = self._deploy_limit(self.t, H)
+            prev = (self.t, dict(self.cache))
+            self._coupled_step(self.t, step)
+            self._fill_atmosphere_from(prev)
+            self.t = self.t + step
+            self._after_accept(hit)
+            ev = self._crossed(self.cache)
+            if ev == "touchdown":
+                c = self.cache
+                if c["touched_down"] and "touchdown_time" in c:
+                    t_td, v_td = c["touchdown_time"], c["touchdown_speed"]
+                else:
+                    (tp, cp) = prev
+                    fr = cp["h"] / (cp["h"] - c["h"])
+                    t_td, v_td = tp + fr * (self.t - tp), cp["v"] + fr * (c["v"] - cp["v"])
+                self._land(t_td, v_td, h=0.0)
+            else:
+                self._record()
+                if ev == "flare":
+                    self.flare_t = self.t
+                    self.theta = self.scenario.flare_theta_rad
+            if self.t > 1e5:
+                raise RuntimeError("co-simulation did not reach the ground within 1e5 s")
+
+    def _fill_atmosphere_from(self, prev):
+        r = self.rows[-1]
+        if math.isnan(r[14]) and r[0] == prev[0]:
+            c = self.cache
+            self.rows[-1] = r[:14] + (c["rho"], c["mu"], c["g"]) + r[17:]
+
+    def _land(self, t_td, v_td, h):
+        self.landed = True
+        self.touchdown = (t_td, v_td)
+        self.t = t_td
+        self.cache["h"], self.cache["v"] = h, v_td
+        self._record()
+        self._fill_atmosphere()
+
+    def advance_to(self, t_target):
+        """Adaptive steps until t == t_target (hit exactly) or touchdown.  Returns self.t."""
+        if not hasattr(self, "control"):
+            self.control = StepControl().validate()
+            self._H = self.control.h_init
+            self._err_prev = 1.0
+        ctl = self.control
+        while not self.landed and self.t < t_target - 1e-12:
+            t = self.t
+            H_prop = min(max(self._H, ctl.h_min), ctl.h_max)
+            H, hit_deploy = self._deploy_limit(t, H_prop)
+            hit_target = False
+            if t + H >= t_target - 1e-9 * max(1.0, abs(t_target)):
+                H, hit_target, hit_deploy = t_target - t, True, hit_deploy and \
+                    abs(t_target - self.scenario.t_deploy_s) < 1e-12
+            snap = self._snapshot()
+            try:
+                try:
+                    self._coupled_step(t, H)
+                    self._fill_atmosphere_from((t, None))
+                    y1 = self._y()
+                    self._restore(snap)
+                    self._coupled_step(t, 0.5 * H)
+                    mid = self._y()
+                    mid_ev = self._crossed(self.cache)
+                    if not self.cache["touched_down"]:
+                        self._coupled_step(t + 0.5 * H, 0.5 * H)
+                    y2 = self._y()
+                except CosimError as e:
+                    if e.status != 2 or H <= ctl.h_min * 1.0001:
+                        raise
+                    self._restore(snap)
+                    self.n_rejected += 1
+                    self._H = max(0.25 * H, ctl.h_min)
+                    continue
+                err = 0.0
+                for i, (a, b) in enumerate(zip(y1, y2)):
+                    atol = ctl.atol[i] if ctl.atol[i] is not None else ctl.rtol
+                    err = max(err, abs(a - b) / (atol + ctl.rtol * max(abs(a), abs(b))))
+                if not np.isfinite(err):
+                    err = 1e10
+                if err > 1.0 and H > ctl.h_min * 1.0001:
+                    self._restore(snap)
+                    self.n_rejected += 1
+                    self._H = max(H * max(ctl.fac_min, ctl.safety * err ** (-1.0 / ctl.k)),
+                                  ctl.h_min)
+                    self._just_rejected = True
+                    continue
+                # accepted (the two-half-step solution)
+                ev = self._crossed(self.cache) or mid_ev
+                if ev is not None:
+                    H_full = H
+                    H = self._locate(ev, snap, t, H)
+                    if H != H_full:
+                        hit_deploy = hit_target = False
+                # step-size proposal (PI), no growth right after a rejection
+                e = max(err, 1e-6)
+                fac = ctl.safety * e ** (-0.7 / ctl.k) * self._err_prev ** (0.4 / ctl.k)
+                fac_max = 1.0 if getattr(self, "_just_rejected", False) else ctl.fac_max
+                fac = min(fac_max, max(ctl.fac_min, fac))
+                self._just_rejected = False
+                self._err_prev = e
+                if not (hit_target and H < H_prop):  # a step cut to a target says nothing about H
+                    self._H = min(max(H * fac, ctl.h_min), ctl.h_max)
+                elif H * fac > self._H:
+                    self._H = min(max(H_prop, H * fac), ctl.h_max)
+            finally:
+                self._free(snap)
+            if self.landed:
+                break
+            self.t = t_target if hit_target else t + H
+            self._after_accept(hit_deploy)
+            self._record()
+            if ev == "flare":
+                self.flare_t = self.t
+                self.theta = self.scenario.flare_theta_rad
+            if self.t > 1e5:
+                raise RuntimeError("co-simulation did not reach the ground within 1e5 s")
+        return self.t
+
+    def _locate(self, event, snap, t, H):
+        """Roll back to ``snap`` (time t) and find the step length tau in (0, H] that puts the
+        event function within tolerance; leaves the FMUs at t + tau.  Touchdown: lands."""
+        tol = FLARE_TOL_M if event == "flare" else TOUCHDOWN_TOL_M
+        h_ev = self.scenario.flare_height_m if event == "flare" else 0.0
+        a, ga = 0.0, snap.cache["h"] - h_ev
+        b = H
+        gb = self._event_g(event, self.cache, t + H)
+        side = 0
+        tau, g = b, gb
+        for _ in range(60):
+            if abs(g) <= tol:
+                break
+            # Illinois step
+            tau = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
+            if not (a < tau < b):
+                tau = 0.5 * (a + b)
+            self._restore(snap)
+            self._coupled_step(t, 0.5 * tau)
+            if not self.cache["touched_down"]:
+                self._coupled_step(t + 0.5 * tau, 0.5 * tau)
+            g = self._event_g(event, self.cache, t + tau)
+            if g > 0:
+                a, ga = tau, g
+                if side == 1:
+                    gb *= 0.5
+                side = 1
+            else:
+                b, gb = tau, g
+                if side == -1:
+                    ga *= 0.5
+                side = -1
+            if b - a < 1e-12:
+                break
+        else:  # pragma: no cover
+            raise RuntimeError(f"could not locate the {event} event at t ~ {t:.3f} s")
+        if event == "touchdown":
+            c = self.cache
+            if c["touched_down"] and "touchdown_time" in c:
+                self._land(c["touchdown_time"], c["touchdown_speed"], h=0.0)
+            else:
+                self._land(t + tau, c["v"], h=c["h"])
+        return tau
+
+    # --- results ---------------------------------------------------------------------------------
+    def outputs(self) -> dict:
+        """Current values (the master's cache at self.t): h, v, a_v, omega, thrust, ..."""
+        c = dict(self.cache)
+        c["t"] = self.t
+        c["theta"] = self.theta
+        c["touched_down"] = self.landed
+        if self.touchdown:
+            c["touchdown_time"], c["touchdown_speed"] = self.touchdown
+        return c
+
+    def result(self, wall_time_s=math.nan, **extra) -> CosimResult:
+        self._fill_atmosphere()
+        arr = np.array(self.rows, dtype=float)
+        cols = ("t", "h", "v", "a_v", "omega", "a_ang", "thrust", "torque", "v_i", "U_P", "CdR",
+                "lambda_axial", "stalled_fraction", "theta", "rho", "mu", "g", "stage_drag",
+                "deployed")
+        tb = {k: arr[:, i] for i, k in enumerate(cols)}
+        tb["g_load"] = tb["a_v"] / G0
+        table = {k: tb[k] for k in TABLE_COLUMNS}
+        summary = summarise(table, self.mass_kg, self.scenario.t_deploy_s, self.flare_t)
+        if self.touchdown is not None:
+            summary["touchdown_time_s"], summary["touchdown_speed_m_s"] = map(float, self.touchdown)
+        stats = dict(n_steps_accepted=self.n_accepted, n_steps_rejected=self.n_rejected,
+                     n_fmu_steps=self.n_coupled, wall_time_s=float(wall_time_s),
+                     landed=self.landed, **extra)
+        summary.update(stats)
+        return CosimResult(table=table, summary=summary, design=self.design,
+                           scenario=self.scenario, stats=stats)
+
+
+def simulate_cosim(design: Design = Design(), scenario: Scenario = Scenario(), fixed_step=None,
+                   rtol=DEFAULT_RTOL, fmu_dir=None, control: StepControl | None = None,
+                   input_hook=None) -> CosimResult:
+    """One descent through the three FMUs (module docstring); returns a :class:`CosimResult`.
+
+    ``fixed_step`` (s) selects the fixed-step mode, else adaptive with ``rtol`` (or ``control``).
+    The wall time in the summary includes loading and instantiating the FMUs.
+    """
+    t0 = time.perf_counter()
+    with CoSimulation(design, scenario, fmu_dir=fmu_dir, input_hook=input_hook) as m:
+        if control is None and fixed_step is None:
+            control = StepControl(rtol=rtol)
+        res = m.run(fixed_step=fixed_step, control=control)
+    wall = time.perf_counter() - t0
+    res.stats["wall_time_s"] = res.summary["wall_time_s"] = wall
+    return res
+
+
+# --------------------------------------------------------------------------------------------
+# command line
+# --------------------------------------------------------------------------------------------
+def cmd_cosim(a):
+    import json
+    import sys
+
+    from .cli import SUMMARY_KEYS, design_and_scenario
+
+    design, sc = design_and_scenario(a)
+    if a.fixed_step is not None and not (np.isfinite(a.fixed_step) and a.fixed_step > 0):
+        raise ValueError(f"--fixed-step must be > 0 s, got {a.fixed_step!r}")
+    try:
+        res = simulate_cosim(design, sc, fixed_step=a.fixed_step,
+                             rtol=DEFAULT_RTOL if a.rtol is None else a.rtol, fmu_dir=a.fmu_dir)
+    except (CosimError, FileNotFoundError) as e:
+        print(f"autorotation: error: {e}", file=sys.stderr)
+        return 1
+    if a.csv:
+        res.to_csv(a.csv)
+    s = res.summary
+    if a.json:
+        print(json.dumps(s, default=float))
+        return 0
+    mode = (f"fixed step {a.fixed_step:g} s" if a.fixed_step is not None else
+            f"adaptive, rtol {DEFAULT_RTOL if a.rtol is None else a.rtol:g}")
+    print(f"co-simulation of atmosphere.fmu, rotor.fmu, body.fmu ({mode})")
+    for k in SUMMARY_KEYS:
+        print(f"  {k:24s} {s[k]:12.4f}")
+    print(f"  {'communication steps':24s} {s['n_steps_accepted']:7d} accepted, "
+          f"{s['n_steps_rejected']} rejected")
+    print(f"  {'wall time [s]':24s} {s['wall_time_s']:12.3f}")
+    return 0
+
+
+def register_cli(subparsers):
+    """``autorotation cosim [descent options] [--fixed-step DT | --rtol TOL] [--json] [--csv F]``"""
+    from .cli import add_design_options
+
+    p = subparsers.add_parser("cosim", help="simulate a descent by co-simulation of the three "
+                                            "component FMUs (fmpy master)")
+    add_design_options(p)
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--fixed-step", type=float, default=None, metavar="DT",
+                   help="fixed communication step [s] (default: adaptive)")
+    g.add_argument("--rtol", type=float, default=None, metavar="TOL",
+                   help=f"adaptive step control relative tolerance (default {DEFAULT_RTOL:g})")
+    p.add_argument("--fmu-dir", default=None, metavar="DIR",
+                   help="directory holding atmosphere.fmu, rotor.fmu, body.fmu (default: fmus/)")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p.add_argument("--csv", metavar="FILE", help="write the time series to FILE")
+    p.set_defaults(func=cmd_cosim)

@@ -1,0 +1,143 @@
+"""Run the paper's Baltasar cases and print a model-vs-paper table (markdown) for both inflow models.
+
+    python build_tools/reproduce_paper.py [--json out.json]
+
+Nothing here is tuned: the model runs with the thesis inputs, the table reports what it computes.
+Paper numbers: extended abstract sections 3.1, 3.2.3, 3.4, 3.4.1 (GA design of table 1).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+
+import numpy as np
+
+from autorotation.descent import Design, Scenario, simulate_descent
+
+PAPER = {
+    "deploy height [m]": 2976.0,
+    "deploy speed [m/s]": 30.0,
+    "touchdown speed, GA design [m/s]": 8.24,
+    "reduction vs deploy speed [%]": 72.7,
+    "a_v first peak [m/s2]": 6.89,
+    "a_v second peak [m/s2]": 6.94,
+    "a_ang first peak [rad/s2]": 4.59,
+    "a_ang second peak [rad/s2]": 13.86,
+    "time between the a_v peaks [s]": 160.0,
+    "T at the second peak [N]": 613.35,
+    "Q at the second peak [N m]": 149.16,
+    "omega at the ground [rad/s]": 70.31,
+    "CdR max": 1.45,
+    "CdR at the end": 1.19,
+    "stalled span at the end [%]": 16.0,
+    "stall boundary theta* [deg]": "-2.9 < theta* < -2.8",
+    "flare (theta -> 0 below 20 m): touchdown [m/s]": 3.89,
+    "flare: peak a_v [g]": 2.24,
+}
+
+
+def n_peaks(theta_deg, scenario):
+    return len(simulate_descent(Design.from_deg(theta_deg), scenario).summary["a_v_peaks"])
+
+
+def stall_boundary(scenario, lo=-3.5, hi=-2.0, tol=0.005):
+    """Bisection on theta for the loss of the second a_v peak (blades stay fully stalled)."""
+    if n_peaks(lo, scenario) < 2 or n_peaks(hi, scenario) >= 2:
+        return float("nan")
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if n_peaks(mid, scenario) >= 2 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def model_row(inflow: str) -> dict:
+    sc = Scenario(inflow=inflow)
+    r = simulate_descent(Design(), sc, rtol=1e-7)
+    s, tb = r.summary, r.table
+    pk, ak = s["a_v_peaks"], s["a_ang_peaks"]
+    second = pk[-1] if len(pk) >= 2 else (math.nan, math.nan)
+    i2 = int(np.argmin(np.abs(tb["t"] - second[0]))) if len(pk) >= 2 else None
+    dep = tb["deployed"] > 0
+    fl = simulate_descent(Design(), sc.with_flare(20.0, 0.0), rtol=1e-7).summary
+    return {
+        "deploy height [m]": s["deploy_height_m"],
+        "deploy speed [m/s]": s["deploy_speed_m_s"],
+        "touchdown speed, GA design [m/s]": s["touchdown_speed_m_s"],
+        "reduction vs deploy speed [%]": 100 * (1 - s["touchdown_speed_m_s"] / s["deploy_speed_m_s"]),
+        "a_v first peak [m/s2]": pk[0][1],
+        "a_v second peak [m/s2]": second[1],
+        "a_ang first peak [rad/s2]": ak[0][1],
+        "a_ang second peak [rad/s2]": max(a for _, a in ak),
+        "time between the a_v peaks [s]": second[0] - pk[0][0],
+        "T at the second peak [N]": float(tb["thrust"][i2]) if i2 is not None else math.nan,
+        "Q at the second peak [N m]": float(np.max(tb["torque"][dep])),
+        "omega at the ground [rad/s]": s["omega_touchdown_rad_s"],
+        "CdR max": s["cdr_max"],
+        "CdR at the end": s["cdr_final"],
+        "stalled span at the end [%]": 100 * float(tb["stalled_fraction"][-1]),
+        "stall boundary theta* [deg]": stall_boundary(sc),
+        "flare (theta -> 0 below 20 m): touchdown [m/s]": fl["touchdown_speed_m_s"],
+        "flare: peak a_v [g]": fl["max_g"],
+    }
+
+
+class thesis_vrs_bug:
+    """Context manager emulating the thesis script's vortex-ring-state bug (tables' README): the
+    Leishman polynomial used as v_i in m/s instead of v_i / v_h.  A diagnostic to explain the flare
+    difference, never a model option: it patches the inflow curve for the duration of the block."""
+
+    def __enter__(self):
+        from autorotation import inflow
+
+        self._inflow, self._orig = inflow, inflow.induced_velocity
+        orig = self._orig
+
+        def buggy(V_c, v_h, xp=None):
+            from autorotation.backend import NUMPY
+
+            xp = xp or NUMPY
+            vi = orig(V_c, v_h, xp)
+            vrs = (np.asarray(V_c) >= 0) & (np.asarray(V_c) < 2 * np.asarray(v_h))
+            return xp.where(vrs, vi / xp.maximum(v_h, 1e-12), vi)
+
+        inflow.induced_velocity = buggy
+        return self
+
+    def __exit__(self, *exc):
+        self._inflow.induced_velocity = self._orig
+
+
+def flare_with_thesis_bug() -> dict:
+    with thesis_vrs_bug():
+        s = simulate_descent(Design(), Scenario().with_flare(20.0, 0.0), rtol=1e-7).summary
+    return {"flare (theta -> 0 below 20 m): touchdown [m/s]": s["touchdown_speed_m_s"],
+            "flare: peak a_v [g]": s["max_g"]}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", help="also write the table as JSON")
+    a = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    rows = {m: model_row(m) for m in ("paper", "momentum")}
+    fmt = lambda v: v if isinstance(v, str) else f"{v:.2f}"
+    print("| quantity | paper | model, paper inflow | model, momentum inflow |")
+    print("| --- | --- | --- | --- |")
+    for k, p in PAPER.items():
+        print(f"| {k} | {fmt(p)} | {fmt(rows['paper'][k])} | {fmt(rows['momentum'][k])} |")
+    bug = flare_with_thesis_bug()
+    print("\nWith the thesis script's vortex-ring-state bug emulated (paper inflow): flare touchdown "
+          f"{bug['flare (theta -> 0 below 20 m): touchdown [m/s]']:.2f} m/s, peak "
+          f"{bug['flare: peak a_v [g]']:.2f} g (paper: 3.89 m/s, 2.24 g).")
+    rows["paper inflow with thesis VRS bug"] = bug
+    print(f"\n({time.perf_counter() - t0:.0f} s)", file=sys.stderr)
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"paper": PAPER, "model": rows}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()

@@ -58,3 +58,45 @@ class Scalar:
 
 
 SCALAR = Scalar()
+
+
+class Casadi:
+    """casadi namespace (symbolic, for :mod:`autorotation.flare`): the blade sections are the rows
+    of a casadi column vector, per-rotor quantities are casadi scalars (SX/MX) or floats.
+
+    ``where`` is ``casadi.if_else`` (both branches are built; the value and the derivatives of the
+    branch not taken are masked, so a guarded nan/inf there does not leak), ``maximum``/``minimum``
+    are ``fmax``/``fmin`` (their derivative jumps at the switch, as numpy's does).
+    """
+
+    name = "casadi"
+
+    def __init__(self):
+        import casadi as ca
+
+        self._ca = ca
+        self.sin = ca.sin
+        self.cos = ca.cos
+        self.arctan2 = ca.atan2
+        self.sqrt = ca.sqrt
+        self.abs = ca.fabs
+        self.maximum = ca.fmax
+        self.minimum = ca.fmin
+        self.sum_sections = ca.sum1
+
+    def where(self, cond, a, b):
+        return self._ca.if_else(cond, a, b)
+
+
+class _LazyCasadi:
+    """``CASADI`` is created on first use, so that importing the backend does not import casadi."""
+
+    _impl = None
+
+    def __getattr__(self, item):
+        if _LazyCasadi._impl is None:
+            _LazyCasadi._impl = Casadi()
+        return getattr(_LazyCasadi._impl, item)
+
+
+CASADI = _LazyCasadi()

@@ -45,12 +45,18 @@ def hover_induced_velocity(thrust_N, rho_kg_m3, disk_area_m2, xp=NUMPY):
     return xp.sqrt(xp.maximum(thrust_N, 0.0) / (2.0 * rho_kg_m3 * disk_area_m2))
 
 
-def induced_velocity(V_c, v_h, xp=NUMPY):
+def induced_velocity(V_c, v_h, xp=NUMPY, smooth_width=None):
     """Induced velocity v_i (m/s) for descent speed V_c (m/s, > 0 down) and hover value v_h (m/s).
 
     Piecewise over windmill brake / vortex ring / climb states (module docstring); continuous in
     V_c and finite for every V_c including 0, and for v_h = 0 (no thrust: v_i = 0).
+
+    ``smooth_width`` (None: the exact piecewise curve above): a C2-smooth version of the same
+    curve for gradient-based optimisation (:mod:`autorotation.flare`), see
+    :func:`_smooth_induced_velocity`.  It is a width in units of v_h (0 < smooth_width <= 1).
     """
+    if smooth_width is not None:
+        return _smooth_induced_velocity(V_c, v_h, xp, smooth_width)
     vh2 = v_h * v_h
     # windmill brake state, eq. 24 (argument of sqrt guarded for the branch not taken)
     root_wb = xp.sqrt(xp.maximum(0.25 * V_c * V_c - vh2, 0.0))
@@ -62,6 +68,47 @@ def induced_velocity(V_c, v_h, xp=NUMPY):
     poly = _K[0] + x * (_K[1] + x * (_K[2] + x * (_K[3] + x * _K[4]))) + _VRS_CONTINUITY * x / -2.0
     vi_vrs = v_h * poly
     return xp.where(V_c >= 2.0 * v_h, vi_wb, xp.where(V_c >= 0.0, vi_vrs, vi_cl))
+
+
+def _smoothstep(t, xp):
+    """C2 smooth step: 0 for t <= 0, 1 for t >= 1, 6t^5 - 15t^4 + 10t^3 in between."""
+    t = xp.minimum(xp.maximum(t, 0.0), 1.0)
+    return t * t * t * (10.0 + t * (-15.0 + 6.0 * t))
+
+
+def _smooth_induced_velocity(V_c, v_h, xp, smooth_width):
+    """The induced-velocity curve made C2 in V_c (for the optimal-flare NLP), same physics.
+
+    With w = smooth_width v_h (m/s):
+
+    * the state switches become blends with the C2 smooth step S of width w centred on the
+      boundaries: v_i = v_vrs + S((V_c - 2 v_h)/w + 1/2) (v_wb - v_vrs)
+      + S(-V_c/w + 1/2) (v_cl - v_vrs); outside the two windows [2 v_h -+ w/2] and [0 -+ w/2] the
+      weights are exactly 0 or 1 (windows must not overlap: smooth_width <= 1);
+    * the square-root slope of eq. 24 at V_c = 2 v_h: sqrt(max(z, 0)), z = V_c^2/4 - v_h^2, becomes
+      sqrt(p(z)) with the smooth positive part p(z) = (z + sqrt(z^2 + d^2))/2, d = w^2, which is
+      > 0 everywhere; away from the boundary p(z) - z ~ d^2/(4 z), e.g. a relative error of
+      2e-4 in v_i at V_c = 2.5 v_h for smooth_width = 0.2;
+    * the climb branch uses -V_c in place of |V_c| (its analytic continuation into the blend
+      window; identical for V_c <= 0).
+
+    Every intermediate is finite for any V_c (so that symbolic derivatives carry no nan); v_h
+    must be > 0.
+    """
+    if not (0.0 < float(smooth_width) <= 1.0):
+        raise ValueError(f"smooth_width must lie in (0, 1] (units of v_h), got {smooth_width!r}")
+    vh2 = v_h * v_h
+    w = smooth_width * xp.maximum(v_h, 1e-12)
+    z = 0.25 * V_c * V_c - vh2
+    root_wb = xp.sqrt(0.5 * (z + xp.sqrt(z * z + (w * w) * (w * w))))
+    vi_wb = vh2 / xp.maximum(0.5 * V_c + root_wb, 1e-300)
+    vi_cl = vh2 / xp.maximum(-0.5 * V_c + xp.sqrt(0.25 * V_c * V_c + vh2), 1e-300)
+    x = -V_c / xp.maximum(v_h, 1e-12)
+    poly = _K[0] + x * (_K[1] + x * (_K[2] + x * (_K[3] + x * _K[4]))) + _VRS_CONTINUITY * x / -2.0
+    vi_vrs = v_h * poly
+    s_wb = _smoothstep((V_c - 2.0 * v_h) / w + 0.5, xp)
+    s_cl = _smoothstep(-V_c / w + 0.5, xp)
+    return vi_vrs + s_wb * (vi_wb - vi_vrs) + s_cl * (vi_cl - vi_vrs)
 
 
 def check_inflow_model(model: str) -> str:

@@ -40,10 +40,10 @@ from .descent import (Design, DescentModel, Scenario, simulate_batch, simulate_d
 __all__ = [
     "ParameterError", "as_bool", "as_int", "as_float", "as_str", "as_choice", "as_float_list",
     "as_int_list", "as_bounds", "as_path", "as_optional_float", "check_unknown_parameters",
-    "run_sweep", "default_executor", "dask_executor", "local_dask_client",
+    "run_sweep", "Sweeper", "thin", "default_executor", "dask_executor", "local_dask_client",
     "descent_task", "fixed_step_task", "spanwise", "blade_regions", "instant_index",
     "has_second_peak", "bisect_boundary", "PopulationEvaluator", "GAProgress",
-    "cosimulation_status", "flare_status", "to_jsonable", "write_results", "Timer",
+    "cosimulation_status", "run_cosimulation", "compare_runs", "flare_status", "to_jsonable", "write_results", "Timer",
     "PAPER",
 ]
 
@@ -271,12 +271,13 @@ def check_unknown_parameters(namespace, known):
     Run right after the parameters cell (and papermill's injected cell): at that point the only
     plain-data globals are the parameters, so any other one came from a misspelt ``-p`` name,
     which papermill would otherwise accept with a mere warning.  Underscore names, modules,
-    functions and classes are ignored.
+    functions and classes are ignored, and so is the ``known`` object itself (the notebook's
+    ``PARAMETERS`` dict).
     """
-    known = set(known)
+    known_obj, known = known, set(known)
     extra = sorted(k for k, v in namespace.items()
                    if not k.startswith("_") and k not in known and k not in _IPYTHON_NAMES
-                   and isinstance(v, _PARAMETER_TYPES))
+                   and v is not known_obj and isinstance(v, _PARAMETER_TYPES))
     if extra:
         raise ParameterError(f"unknown parameter(s) {extra}; this notebook accepts {sorted(known)}")
 
@@ -343,6 +344,76 @@ def _run_on(executor, fn, items, bar):
             out[k] = f.result()
             bar.update(1)
     return out
+
+
+class Sweeper:
+    """The notebooks' executor choice, from two parameters, reused across a notebook's sweeps.
+
+    workers >= 1: a persistent local ``ProcessPoolExecutor(workers)`` (created on first use);
+    workers == 0: in-process.  dask_scheduler: "" (none), "local" (a ``LocalCluster`` with
+    ``workers`` threads-only workers) or a scheduler address ("tcp://host:8786"); when given it
+    takes precedence.  ``sweeper.map(fn, items, desc)`` is :func:`run_sweep` on that executor;
+    ``sweeper.executor`` is the executor object (None in-process); ``close()`` shuts it down.
+    """
+
+    def __init__(self, workers=2, dask_scheduler="", progress=True):
+        self.workers = int(workers)
+        self.dask_scheduler = dask_scheduler or ""
+        self.progress = progress
+        self._pool = None
+        self._client = None
+
+    @property
+    def kind(self):
+        if self.dask_scheduler:
+            return f"dask ({self.dask_scheduler})"
+        return f"{self.workers} local processes" if self.workers > 0 else "in-process"
+
+    @property
+    def executor(self):
+        if self.dask_scheduler:
+            if self._client is None:
+                if self.dask_scheduler == "local":
+                    self._client = local_dask_client(n_workers=max(self.workers, 1))
+                else:
+                    from distributed import Client
+
+                    self._client = Client(self.dask_scheduler)
+            return self._client.get_executor()
+        if self.workers <= 0:
+            return None
+        if self._pool is None:
+            self._pool = default_executor(self.workers)
+        return self._pool
+
+    def map(self, fn, items, desc="sweep"):
+        return run_sweep(fn, items, executor=self.executor, progress=self.progress, desc=desc)
+
+    def close(self):
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+            self._pool = None
+        if self._client is not None:
+            self._client.close()
+            self._client = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+
+def thin(values, k):
+    """At most ``k`` of ``values``, evenly spread, first and last kept (quick-mode sweeps)."""
+    values = list(values)
+    if k <= 0 or len(values) <= k:
+        return values
+    if k == 1:
+        return [values[0]]
+    idx = sorted(set(int(round(i)) for i in np.linspace(0, len(values) - 1, k)))
+    return [values[i] for i in idx]
 
 
 def dask_executor(client):
@@ -623,17 +694,70 @@ def _repo_root():
 def cosimulation_status(fmu_dir=None):
     """(available: bool, reason: str, module or None): is ``autorotation.master`` importable and
     are there FMUs in ``fmu_dir`` (default: the repository's fmus/)?"""
-    fmu_dir = Path(fmu_dir) if fmu_dir is not None else _repo_root() / "fmus"
     try:
         import importlib
 
         master = importlib.import_module("autorotation.master")
     except Exception as exc:  # noqa: BLE001 - report any import problem
         return False, f"autorotation.master not importable ({type(exc).__name__}: {exc})", None
-    fmus = sorted(fmu_dir.glob("*.fmu")) if fmu_dir.is_dir() else []
-    if not fmus:
-        return False, f"no FMUs in {fmu_dir}", master
-    return True, f"autorotation.master with {[f.name for f in fmus]}", master
+    if fmu_dir is None:
+        fmu_dir = master.default_fmu_dir() if hasattr(master, "default_fmu_dir") else _repo_root() / "fmus"
+    fmu_dir = Path(fmu_dir)
+    needed = [f"{c}.fmu" for c in getattr(master, "COMPONENTS", ())]
+    present = sorted(f.name for f in fmu_dir.glob("*.fmu")) if fmu_dir.is_dir() else []
+    missing = [n for n in needed if n not in present]
+    if not present or missing:
+        return False, (f"FMUs missing in {fmu_dir}: {missing or 'no *.fmu'} (present: {present})"), master
+    return True, f"autorotation.master with {present} in {fmu_dir}", master
+
+
+def run_cosimulation(design, scenario, **kw):
+    """Run ``design`` in ``scenario`` through the FMU co-simulation (``autorotation.master``).
+
+    Returns dict(table=..., summary=...) with the fields of :func:`simulate_descent`'s result.
+    Raises RuntimeError if the co-simulation is not available.
+    """
+    available, reason, master = cosimulation_status()
+    if not available:
+        raise RuntimeError(f"co-simulation not available: {reason}")
+    fn = None
+    for name in ("simulate_cosim", "cosimulate", "simulate_cosimulation", "run_cosimulation", "simulate"):
+        if callable(getattr(master, name, None)):
+            fn = getattr(master, name)
+            break
+    if fn is None:
+        raise RuntimeError(f"autorotation.master has no known entry point (found {dir(master)})")
+    r = fn(design, scenario, **kw)
+    table = getattr(r, "table", None) if not isinstance(r, dict) else r.get("table")
+    summary = getattr(r, "summary", None) if not isinstance(r, dict) else r.get("summary")
+    return dict(table=table, summary=summary)
+
+
+def compare_runs(fast, other):
+    """Differences between two descents (objects or dicts with ``table`` and ``summary``).
+
+    The other run's v is interpolated on the fast run's time grid.  Returns touchdown speed and
+    time of both, their differences and the largest |dv| over the common time span.
+    """
+    get = lambda r, k: r[k] if isinstance(r, dict) else getattr(r, k)
+    ta, sa = get(fast, "table"), get(fast, "summary")
+    tb, sb = get(other, "table"), get(other, "summary")
+    t_a, t_b = np.asarray(ta["t"]), np.asarray(tb["t"])
+    common = (t_a >= t_b[0]) & (t_a <= t_b[-1])
+    dv = np.abs(np.interp(t_a[common], t_b, np.asarray(tb["v"])) - np.asarray(ta["v"])[common])
+    dh = np.abs(np.interp(t_a[common], t_b, np.asarray(tb["h"])) - np.asarray(ta["h"])[common])
+    out = dict(
+        fast_touchdown_speed_m_s=sa["touchdown_speed_m_s"], other_touchdown_speed_m_s=sb["touchdown_speed_m_s"],
+        fast_touchdown_time_s=sa["touchdown_time_s"], other_touchdown_time_s=sb["touchdown_time_s"],
+        touchdown_speed_diff_m_s=sb["touchdown_speed_m_s"] - sa["touchdown_speed_m_s"],
+        touchdown_time_diff_s=sb["touchdown_time_s"] - sa["touchdown_time_s"],
+        max_abs_dv_m_s=float(dv.max()) if dv.size else None,
+        max_abs_dh_m=float(dh.max()) if dh.size else None,
+    )
+    for k in ("max_decel_m_s2", "omega_touchdown_rad_s"):
+        if k in sa and sb is not None and k in sb:
+            out[f"fast_{k}"], out[f"other_{k}"] = sa[k], sb[k]
+    return out
 
 
 def flare_status():

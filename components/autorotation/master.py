@@ -76,7 +76,7 @@ import numpy as np
 from .descent import G0, Design, DescentResult, Scenario, summarise
 
 COMPONENTS = ("atmosphere", "rotor", "body")
-DEFAULT_RTOL = 1e-4
+DEFAULT_RTOL = 1e-3
 FLARE_TOL_M = 0.01  # flare start located to 1 cm
 TOUCHDOWN_TOL_M = 0.001  # touchdown located to 1 mm
 _STATUS = ("ok", "warning", "discard", "error", "fatal", "pending")
@@ -401,6 +401,7 @@ class CoSimulation:
             self.close()
             raise
         self._ready = False
+        self.control = None
 
     # --- lifecycle --------------------------------------------------------------------------
     def close(self):
@@ -424,38 +425,52 @@ class CoSimulation:
             pass
 
     def _parameters(self):
-        d, sc, st = self.design, self.scenario, self.scenario.stage
-        # (component, candidate FMU names, value, required)
-        return [
-            ("rotor", ("nb",), int(d.nb), True),
-            ("rotor", ("radius",), d.radius_m, True),
-            ("rotor", ("chord",), d.chord_m, True),
-            ("rotor", ("root_cutout",), d.root_cutout_m, False),
-            ("rotor", ("n_sections",), int(d.n_sections), False),
-            ("rotor", ("inflow",), sc.inflow, False),
-            ("rotor", ("t_deploy",), sc.t_deploy_s, False),
-            ("rotor", ("theta",), d.theta_rad, False),
-            ("atmosphere", ("model", "atmosphere"), sc.atmosphere, False),
-            ("body", ("h0",), sc.h0_m, True),
-            ("body", ("v0",), sc.v0_m_s, False),
-            ("body", ("m_stage", "stage_mass", "mass_stage"), st.mass_kg, False),
-            ("body", ("length", "stage_length", "length_stage"), st.length_m, False),
-            ("body", ("diameter", "stage_diameter", "diameter_stage"), st.diameter_m, False),
-        ]
+        """(component, candidate FMU names, value, required, choices) for every parameter we set.
 
-    def setup(self, stop_time=None):
-        """Set parameters, initialise the three FMUs, read the initial state (t = 0)."""
-        for cname, names, value, required in self._parameters():
+        A value with ``choices`` is a model name: set as a String, or as its index into
+        ``choices`` if the FMU declares the parameter as an Integer."""
+        from .atmosphere import MODELS
+        from .inflow import INFLOW_MODELS
+
+        d, sc, st = self.design, self.scenario, self.scenario.stage
+        p = [
+            ("rotor", ("nb",), int(d.nb), True, None),
+            ("rotor", ("radius",), d.radius_m, True, None),
+            ("rotor", ("chord",), d.chord_m, True, None),
+            ("rotor", ("root_cutout",), d.root_cutout_m, False, None),
+            ("rotor", ("n_sections",), int(d.n_sections), False, None),
+            ("rotor", ("inflow", "inflow_model"), sc.inflow, sc.inflow != "paper", INFLOW_MODELS),
+            ("rotor", ("omega0",), 0.0, False, None),
+            ("rotor", ("t_deploy",), sc.t_deploy_s, False, None),
+            ("atmosphere", ("model", "atmosphere"), sc.atmosphere, sc.atmosphere != "thesis",
+             MODELS),
+            ("body", ("h0",), sc.h0_m, True, None),
+            ("body", ("v0",), sc.v0_m_s, False, None),
+            ("body", ("stage_mass", "m_stage"), st.mass_kg, False, None),
+            ("body", ("stage_length", "length"), st.length_m, False, None),
+            ("body", ("stage_diameter", "diameter"), st.diameter_m, False, None),
+        ]
+        if self.internal_step is not None:
+            p += [("rotor", ("dt_internal",), self.internal_step, False, None),
+                  ("body", ("dt_internal",), self.internal_step, False, None)]
+        return p
+
+    def setup(self, stop_time=None, internal_step=None):
+        """Set parameters, initialise the three FMUs, read the initial state (t = 0).
+
+        internal_step: the components' largest internal substep ``dt_internal`` (s); None keeps
+        the FMUs' default (0.05 s)."""
+        self.internal_step = internal_step
+        for cname, names, value, required, choices in self._parameters():
             c = self.comp[cname]
             hit = [n for n in names if c.has(n) and c.vars[n].causality == "parameter"]
             if not hit:
-                if cname == "atmosphere" and value == "thesis":
-                    continue
-                if required or (cname == "rotor" and names[0] == "inflow" and value != "paper") \
-                        or (cname == "atmosphere" and value != "thesis"):
-                    raise ValueError(f"{cname}.fmu has no parameter {names[0]!r} needed for "
+                if required:
+                    raise ValueError(f"{cname}.fmu has no parameter {names[0]!r}, needed for "
                                      f"{value!r}")
                 continue
+            if choices is not None and c.vars[hit[0]].type == "Integer":
+                value = list(choices).index(value)
             c.set(hit[0], value)
         for c in self.comp.values():
             c.initialize(0.0, stop_time)
@@ -596,8 +611,15 @@ class CoSimulation:
             c["rho"], c["mu"], c["g"] = atm.get_reals(self._atm_out)
         self.rows[-1] = r[:14] + (c["rho"], c["mu"], c["g"]) + r[17:]
 
-    def _y(self, c=None):
-        c = self.cache if c is None else c
+    def _y(self, t_end):
+        """Coupled state (h, v, omega) for the error estimate.  Once the body has landed inside
+        the step (it then holds h = 0, v = 0) its touchdown speed stands for v and the height is
+        extrapolated below ground from the touchdown time, so the estimate stays continuous
+        across the touchdown."""
+        c = self.cache
+        if c["touched_down"] and "touchdown_time" in c:
+            v = c.get("touchdown_speed", c["v"])
+            return (-max(v, 0.1) * max(t_end - c["touchdown_time"], 0.0), v, c.get("omega", 0.0))
         return (c["h"], c["v"], c.get("omega", 0.0))
 
     def _crossed(self, c):
@@ -609,15 +631,11 @@ class CoSimulation:
             return "flare"
         return None
 
-    def _event_g(self, event, c, t_end):
-        """Event function at the end of a trial step: h - h_event; below ground after the body
-        stopped itself, extrapolated linearly from its touchdown time (keeps the secant useful)."""
-        if event == "flare":
-            return c["h"] - self.scenario.flare_height_m
-        if c["touched_down"] and "touchdown_time" in c:
-            return min(c["h"], 0.0) - max(c.get("touchdown_speed", c["v"]), 0.1) * \
-                max(t_end - c["touchdown_time"], 0.0)
-        return c["h"]
+    def _event_g(self, event, t_end):
+        """Event function at the end of a trial step: h - h_event (after the body stopped itself
+        at h = 0, h is extrapolated below ground as in :meth:`_y`, which keeps the secant useful)."""
+        h = self._y(t_end)[0]
+        return h - self.scenario.flare_height_m if event == "flare" else h
 
     # --- main loops -------------------------------------------------------------------------------
     def _deploy_limit(self, t, H):
@@ -632,12 +650,21 @@ class CoSimulation:
             self.t = self.scenario.t_deploy_s  # exactly
             self.deployed = True
 
-    def run(self, fixed_step=None, control: StepControl | None = None, rtol=None) -> CosimResult:
+    def run(self, fixed_step=None, control: StepControl | None = None, rtol=None,
+            internal_step="auto") -> CosimResult:
         """Simulate the whole descent; fixed communication step ``fixed_step`` (s) or adaptive
-        with ``control`` (or just ``rtol``)."""
+        with ``control`` (or just ``rtol``).
+
+        internal_step: the components' ``dt_internal`` (s).  "auto": in adaptive mode ``h_max``,
+        i.e. one RK4 substep per communication step, so that the step-doubling estimate measures
+        the components' integration error together with the coupling error and the step control
+        governs both; in fixed-step mode the FMUs' default (0.05 s).  None: the FMUs' default."""
         t0 = time.perf_counter()
         if not self._ready:
-            self.setup()
+            if internal_step == "auto":
+                internal_step = None if fixed_step is not None else \
+                    (control.h_max if control is not None else StepControl().h_max)
+            self.setup(internal_step=internal_step)
         if fixed_step is not None:
             if not (np.isfinite(fixed_step) and 1e-4 <= fixed_step <= 10.0):
                 raise ValueError(f"fixed step must lie in [1e-4, 10] s, got {fixed_step!r}")
@@ -646,9 +673,7 @@ class CoSimulation:
             control = control or StepControl()
             if rtol is not None:
                 control = StepControl(**{**control.__dict__, "rtol": rtol})
-            self.control = control.validate()
-            self._H = control.h_init
-            self._err_prev = 1.0
+            self.configure(control)
             while not self.landed:
                 self.advance_to(math.inf)
         return self.result(wall_time_s=time.perf_counter() - t0,
@@ -696,12 +721,18 @@ class CoSimulation:
         self._record()
         self._fill_atmosphere()
 
+    def configure(self, control: StepControl | None = None):
+        """Adaptive step control for :meth:`advance_to` (default :class:`StepControl`)."""
+        self.control = (control or StepControl()).validate()
+        self._H = self.control.h_init
+        self._err_prev = 1.0
+        self._just_rejected = False
+        return self
+
     def advance_to(self, t_target):
         """Adaptive steps until t == t_target (hit exactly) or touchdown.  Returns self.t."""
-        if not hasattr(self, "control"):
-            self.control = StepControl().validate()
-            self._H = self.control.h_init
-            self._err_prev = 1.0
+        if getattr(self, "control", None) is None:
+            self.configure()
         ctl = self.control
         while not self.landed and self.t < t_target - 1e-12:
             t = self.t
@@ -716,14 +747,13 @@ class CoSimulation:
                 try:
                     self._coupled_step(t, H)
                     self._fill_atmosphere_from((t, None))
-                    y1 = self._y()
+                    y1 = self._y(t + H)
                     self._restore(snap)
                     self._coupled_step(t, 0.5 * H)
-                    mid = self._y()
                     mid_ev = self._crossed(self.cache)
                     if not self.cache["touched_down"]:
                         self._coupled_step(t + 0.5 * H, 0.5 * H)
-                    y2 = self._y()
+                    y2 = self._y(t + H)
                 except CosimError as e:
                     if e.status != 2 or H <= ctl.h_min * 1.0001:
                         raise
@@ -754,7 +784,7 @@ class CoSimulation:
                 # step-size proposal (PI), no growth right after a rejection
                 e = max(err, 1e-6)
                 fac = ctl.safety * e ** (-0.7 / ctl.k) * self._err_prev ** (0.4 / ctl.k)
-                fac_max = 1.0 if getattr(self, "_just_rejected", False) else ctl.fac_max
+                fac_max = 1.0 if self._just_rejected else ctl.fac_max
                 fac = min(fac_max, max(ctl.fac_min, fac))
                 self._just_rejected = False
                 self._err_prev = e
@@ -783,7 +813,7 @@ class CoSimulation:
         h_ev = self.scenario.flare_height_m if event == "flare" else 0.0
         a, ga = 0.0, snap.cache["h"] - h_ev
         b = H
-        gb = self._event_g(event, self.cache, t + H)
+        gb = self._event_g(event, t + H)
         side = 0
         tau, g = b, gb
         for _ in range(60):
@@ -797,7 +827,7 @@ class CoSimulation:
             self._coupled_step(t, 0.5 * tau)
             if not self.cache["touched_down"]:
                 self._coupled_step(t + 0.5 * tau, 0.5 * tau)
-            g = self._event_g(event, self.cache, t + tau)
+            g = self._event_g(event, t + tau)
             if g > 0:
                 a, ga = tau, g
                 if side == 1:
@@ -853,7 +883,7 @@ class CoSimulation:
 
 def simulate_cosim(design: Design = Design(), scenario: Scenario = Scenario(), fixed_step=None,
                    rtol=DEFAULT_RTOL, fmu_dir=None, control: StepControl | None = None,
-                   input_hook=None) -> CosimResult:
+                   input_hook=None, internal_step="auto") -> CosimResult:
     """One descent through the three FMUs (module docstring); returns a :class:`CosimResult`.
 
     ``fixed_step`` (s) selects the fixed-step mode, else adaptive with ``rtol`` (or ``control``).
@@ -863,7 +893,7 @@ def simulate_cosim(design: Design = Design(), scenario: Scenario = Scenario(), f
     with CoSimulation(design, scenario, fmu_dir=fmu_dir, input_hook=input_hook) as m:
         if control is None and fixed_step is None:
             control = StepControl(rtol=rtol)
-        res = m.run(fixed_step=fixed_step, control=control)
+        res = m.run(fixed_step=fixed_step, control=control, internal_step=internal_step)
     wall = time.perf_counter() - t0
     res.stats["wall_time_s"] = res.summary["wall_time_s"] = wall
     return res

@@ -1,0 +1,170 @@
+"""descent.fmu: the whole descent as one co-simulation FMU that runs our master inside.
+
+The FMU carries atmosphere.fmu, rotor.fmu and body.fmu in its ``resources/`` and, from its own
+``do_step``, advances an :class:`autorotation.master.CoSimulation` (adaptive communication step,
+step doubling, exact events) to the importer's communication time.  The importer's grid does not
+constrain the internal steps: the master cuts its last internal step to land on each requested
+time and then resumes with its own step-size proposal.  After touchdown the outputs hold.
+
+Defaults run the paper's scenario (section 3.4.1): the GA design (table 1) released at rest from
+3000 m, rotor deployed after 3.09 s, collective flare to theta = 0 below 20 m; ``flare_height <= 0``
+disables the flare.  ``fmpy simulate descent.fmu --output-file d.csv`` runs it to 400 s
+(touchdown ~ 227 s).  At touchdown (or at terminate, if it never landed) the FMU logs a one-line
+summary with the touchdown speed and time.
+
+Needs a host with Python 3.11, numpy, scipy, fmpy and pythonfmu's runtime (the component FMUs are
+pythonfmu FMUs too, stepped through fmpy in the same interpreter).
+"""
+from __future__ import annotations
+
+import math
+import os
+
+from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variability
+from pythonfmu import Boolean, Integer, Real
+from pythonfmu.enums import Fmi2Status
+
+from autorotation.master import DEFAULT_RTOL
+
+_HERE = os.path.dirname(os.path.abspath(__file__))
+
+OUTPUTS = ("h", "v", "a_v", "omega", "thrust", "torque", "CdR", "lambda_axial",
+           "touchdown_speed", "touchdown_time")
+
+
+class DescentCosim(Fmi2Slave):
+    """Axial autorotative descent (atmosphere + rotor + body FMUs under an adaptive master)."""
+
+    author = "autorotation project"
+    description = ("Axial autorotative descent of a sounding-rocket stage: atmosphere.fmu, "
+                   "rotor.fmu and body.fmu co-simulated inside by an adaptive master "
+                   "(step doubling, PI step control, located events)")
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.default_experiment = DefaultExperiment(start_time=0.0, stop_time=400.0,
+                                                    step_size=0.1)
+        # parameters (start values: the paper's GA design and flare scenario)
+        self.nb = 4
+        self.radius = 1.9213
+        self.chord = 0.0926
+        self.theta = math.radians(-2.8123)
+        self.flare_height = 20.0
+        self.flare_theta = 0.0
+        self.h0 = 3000.0
+        self.t_deploy = 3.09
+        self.rtol = DEFAULT_RTOL
+        # outputs
+        self.h = self.h0
+        self.v = 0.0
+        self.a_v = 0.0
+        self.omega = 0.0
+        self.thrust = 0.0
+        self.torque = 0.0
+        self.CdR = 0.0
+        self.lambda_axial = 0.0
+        self.touchdown_speed = 0.0
+        self.touchdown_time = 0.0
+        self.touched_down = False
+        self.n_steps_accepted = 0
+        self.n_steps_rejected = 0
+        self._master = None
+        self._summary_logged = False
+
+        P, F = Fmi2Causality.parameter, Fmi2Variability.fixed
+        self.register_variable(Integer("nb", causality=P, variability=F,
+                                       description="number of blades N_b [1]"))
+        for name, desc in (("radius", "blade radius R [m]"), ("chord", "blade chord c [m]"),
+                           ("theta", "collective pitch before the flare [rad], negative"),
+                           ("flare_height", "flare below this height [m]; <= 0: no flare"),
+                           ("flare_theta", "collective pitch during the flare [rad]"),
+                           ("h0", "release height [m] (at rest)"),
+                           ("t_deploy", "free-fall time before the rotor deploys [s]"),
+                           ("rtol", "relative tolerance of the internal master [1]")):
+            self.register_variable(Real(name, causality=P, variability=F, description=desc))
+        O, C = Fmi2Causality.output, Fmi2Variability.continuous
+        for name, desc in (("h", "height above ground [m]"),
+                           ("v", "descent speed, positive down [m/s]"),
+                           ("a_v", "vertical acceleration, positive up [m/s2]"),
+                           ("omega", "rotor speed [rad/s]"), ("thrust", "rotor thrust [N]"),
+                           ("torque", "rotor torque [N.m]"),
+                           ("CdR", "rotor drag coefficient (eq. 21) [1]"),
+                           ("lambda_axial", "axial advance ratio (eq. 22) [1]"),
+                           ("touchdown_speed", "descent speed at touchdown [m/s] (0 before)"),
+                           ("touchdown_time", "time of touchdown [s] (0 before)")):
+            self.register_variable(Real(name, causality=O, variability=C, description=desc))
+        D = Fmi2Variability.discrete
+        self.register_variable(Boolean("touched_down", causality=O, variability=D,
+                                       description="true once h = 0 was reached [1]"))
+        for name in ("n_steps_accepted", "n_steps_rejected"):
+            self.register_variable(Integer(name, causality=O, variability=D,
+                                           description="internal master's communication steps [1]"))
+
+    # ------------------------------------------------------------------------------------------
+    def _fmu_dir(self):
+        for d in (self.resources, _HERE):
+            if d and os.path.isfile(os.path.join(d, "rotor.fmu")):
+                return d
+        raise RuntimeError(f"descent.fmu: component FMUs not found in its resources ({self.resources})")
+
+    def exit_initialization_mode(self):
+        from autorotation.descent import Design, Scenario
+        from autorotation.master import CoSimulation, StepControl
+
+        design = Design(nb=int(self.nb), radius_m=float(self.radius), chord_m=float(self.chord),
+                        theta_rad=float(self.theta))
+        flare = float(self.flare_height) if self.flare_height > 0 else None
+        scenario = Scenario(h0_m=float(self.h0), t_deploy_s=float(self.t_deploy),
+                            flare_height_m=flare, flare_theta_rad=float(self.flare_theta))
+        self._master = CoSimulation(design, scenario, fmu_dir=self._fmu_dir())
+        control = StepControl(rtol=float(self.rtol))
+        self._master.setup(internal_step=control.h_max)  # as CoSimulation.run(internal_step="auto")
+        self._master.configure(control)
+        self._publish()
+
+    def _publish(self):
+        m = self._master
+        out = m.outputs()
+        for name in OUTPUTS[:8]:
+            setattr(self, name, float(out.get(name, 0.0)))
+        self.omega = float(out.get("omega", 0.0))
+        self.touched_down = bool(m.landed)
+        if m.landed:
+            self.touchdown_time, self.touchdown_speed = map(float, m.touchdown)
+            self.h = 0.0 if abs(self.h) < 1e-3 else self.h
+        self.n_steps_accepted = int(m.n_accepted)
+        self.n_steps_rejected = int(m.n_rejected)
+
+    def _log_summary(self):
+        if self._summary_logged or self._master is None:
+            return
+        self._summary_logged = True
+        m = self._master
+        if m.landed:
+            msg = (f"descent.fmu: touchdown at t = {m.touchdown[0]:.3f} s with "
+                   f"v = {m.touchdown[1]:.4f} m/s ({m.n_accepted} accepted / {m.n_rejected} "
+                   f"rejected internal steps)")
+        else:
+            msg = (f"descent.fmu: no touchdown by t = {m.t:.3f} s, h = {m.cache['h']:.3f} m, "
+                   f"v = {m.cache['v']:.4f} m/s")
+        self.log(msg, Fmi2Status.ok)
+
+    def do_step(self, current_time, step_size):
+        m = self._master
+        if m.landed:
+            return True
+        try:
+            m.advance_to(current_time + step_size)
+        except Exception as e:  # report the component's message, then fail the step
+            self.log(f"descent.fmu: {e}", Fmi2Status.error)
+            return False
+        self._publish()
+        if m.landed:
+            self._log_summary()
+        return True
+
+    def terminate(self):
+        self._log_summary()
+        if self._master is not None:
+            self._master.close()
+            self._master = None

@@ -50,7 +50,7 @@ adaptive (default)
     A component that answers fmi2Discard makes the master roll back and retry a shorter step
     (down to H_min); fmi2Error / fmi2Fatal stop the run at once.  Either way the failure raises a
     :class:`CosimError` that names the FMU, the simulation time and the FMU's own log message
-    (captured through a logger callback registered with fmpy).
+    (captured through a logger callback passed to fmi2Instantiate, see :class:`_LogSink`).
 
 Results: a :class:`CosimResult`, a :class:`~autorotation.descent.DescentResult` whose table has
 the fast path's columns (one row per accepted communication point; the rotor's outputs at a point
@@ -134,7 +134,16 @@ def _extract_once(path: Path) -> str:
 
 
 class _LogSink:
-    """The fmi2 logger callback (through fmpy's varargs proxy), shared by a master's instances."""
+    """The fmi2 logger callback of a master's instances (messages kept per instance name).
+
+    fmpy's own ``addLoggerProxy`` (which formats printf-style arguments) is deliberately not used:
+    it keeps ONE static logger per process, so registering it here would steal the messages of
+    the host process's FMUs -- e.g. ``fmpy simulate descent.fmu`` would never see descent.fmu's
+    messages once the master inside it registered its logger.  The callback is declared with the
+    five named arguments only; pythonfmu FMUs pass the finished message as the format string
+    without arguments, so nothing is lost for our components (an FMU that logs with printf
+    arguments would show its unformatted format string).
+    """
 
     def __init__(self, maxlen=200, echo=None):
         from fmpy.fmi1 import calloc, free
@@ -148,12 +157,6 @@ class _LogSink:
         cb.logger = self._logger
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        try:
-            from fmpy.logging import addLoggerProxy
-
-            addLoggerProxy(ctypes.byref(cb))
-        except Exception:  # pragma: no cover - fmpy without its compiled proxy
-            pass
         self.callbacks = cb
 
     def _log(self, env, instance, status, category, message):
@@ -441,7 +444,10 @@ class CoSimulation:
             ("rotor", ("n_sections",), int(d.n_sections), False, None),
             ("rotor", ("inflow", "inflow_model"), sc.inflow, sc.inflow != "paper", INFLOW_MODELS),
             ("rotor", ("omega0",), 0.0, False, None),
-            ("rotor", ("t_deploy",), sc.t_deploy_s, False, None),
+            # deployment is the master's time event, commanded through the input 'deployed' when
+            # the rotor has one (its own t_deploy then disabled); else the rotor's clock does it
+            ("rotor", ("t_deploy",), 1e300 if self.comp["rotor"].has("deployed") else
+             sc.t_deploy_s, False, None),
             ("atmosphere", ("model", "atmosphere"), sc.atmosphere, sc.atmosphere != "thesis",
              MODELS),
             ("body", ("h0",), sc.h0_m, True, None),

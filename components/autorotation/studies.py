@@ -38,7 +38,7 @@ from .descent import (Design, DescentModel, Scenario, simulate_batch, simulate_d
                       simulate_fixed_step)
 
 __all__ = [
-    "ParameterError", "as_bool", "as_int", "as_float", "as_str", "as_choice", "as_float_list",
+    "ParameterError", "parse_literal", "as_bool", "as_int", "as_float", "as_str", "as_choice", "as_float_list",
     "as_int_list", "as_bounds", "as_path", "as_optional_float", "check_unknown_parameters",
     "run_sweep", "Sweeper", "thin", "default_executor", "dask_executor", "local_dask_client",
     "descent_task", "fixed_step_task", "spanwise", "blade_regions", "instant_index",
@@ -106,6 +106,11 @@ def _literal(value):
             except (ValueError, SyntaxError):
                 return value
     return value
+
+
+def parse_literal(value):
+    """A ``papermill -p`` string that spells a list/tuple/bool/None, parsed; anything else unchanged."""
+    return _literal(value)
 
 
 def as_bool(name, value):
@@ -658,16 +663,19 @@ class GAProgress:
 
     def __init__(self, maxiter, evaluator=None, enabled=True):
         self.bar = _progress(maxiter, "GA generations", enabled)
+        self.t0 = time.perf_counter()
         self.evaluator = evaluator
         self.generations = []
 
-    def __call__(self, intermediate_result=None, *args, **kw):
+    def __call__(self, intermediate_result):
         r = intermediate_result
         x = np.asarray(getattr(r, "x", r), dtype=float)
         fun = float(getattr(r, "fun", np.nan))
         pop_e = getattr(r, "population_energies", None)
         rec = dict(generation=len(self.generations) + 1, best_f=fun, best_x=x.tolist(),
-                   n_evaluations=None if self.evaluator is None else self.evaluator.n_evaluations)
+                   nfev=int(getattr(r, "nfev", -1)), convergence=float(getattr(r, "convergence", np.nan)),
+                   n_evaluations=None if self.evaluator is None else self.evaluator.n_evaluations,
+                   wall_s=time.perf_counter() - self.t0)
         if pop_e is not None:
             pe = np.asarray(pop_e, dtype=float)
             rec.update(pop_mean=float(np.mean(pe)), pop_std=float(np.std(pe)))

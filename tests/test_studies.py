@@ -1,0 +1,292 @@
+"""The studies (studies/*.ipynb) executed with papermill at quick size, and their support code.
+
+Each notebook runs once per test session (module-scoped fixtures) in a temporary working
+directory, kernel "python3", with ``quick=True`` and ``results_json`` in that directory; the tests
+assert on the results JSON what the study establishes in our model (trends, optima, the paper's
+findings the model reproduces -- and, where it disagrees with the paper, what the model computes,
+see docs/studies.md).  Bad parameters must stop a notebook at its validation cell with a clear
+message.  The sweep runner must give the same numbers on a Dask LocalCluster as in-process.
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+papermill = pytest.importorskip("papermill")
+
+from autorotation import studies as st  # noqa: E402
+from autorotation.descent import Design, Scenario  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDIES = ROOT / "studies"
+NOTEBOOKS = ("verification", "radius_sweep", "blades_sweep", "theta_sweep", "ga_optimisation", "flare")
+PAPER_THETAS = [-10, -5, -4, -3, -2.9, -2.8, -2]
+
+
+def execute(name, tmp_dir, **parameters):
+    """Run studies/<name>.ipynb in ``tmp_dir`` (its CWD); returns the results JSON document."""
+    tmp_dir = Path(tmp_dir)
+    results = tmp_dir / f"{name}_results.json"
+    params = dict(quick=True, results_json=str(results))
+    params.update(parameters)
+    papermill.execute_notebook(str(STUDIES / f"{name}.ipynb"), str(tmp_dir / f"{name}_out.ipynb"),
+                               parameters=params, kernel_name="python3", cwd=str(tmp_dir),
+                               progress_bar=False, log_output=False)
+    return json.loads(results.read_text())
+
+
+def _fixture(name, **parameters):
+    @pytest.fixture(scope="module")
+    def run(tmp_path_factory):
+        return execute(name, tmp_path_factory.mktemp(name), **parameters)
+    return run
+
+
+verification = _fixture("verification")
+radius = _fixture("radius_sweep")
+blades = _fixture("blades_sweep")
+theta = _fixture("theta_sweep", thetas_deg=json.dumps(PAPER_THETAS))  # a string, as from `-p`
+ga = _fixture("ga_optimisation")
+flare = _fixture("flare")
+
+
+# --------------------------------------------------------------------------------------------
+# notebook hygiene
+# --------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_notebook_is_committed_clean_with_parameters_cell(name):
+    nb = json.loads((STUDIES / f"{name}.ipynb").read_text())
+    code = [c for c in nb["cells"] if c["cell_type"] == "code"]
+    assert "parameters" in code[0].get("metadata", {}).get("tags", []), "first code cell must be tagged"
+    src = "".join(code[0]["source"])
+    assert "quick = False" in src and "results_json = " in src
+    assert all(not c.get("outputs") and c.get("execution_count") is None for c in code), \
+        "commit notebooks without outputs"
+
+
+# --------------------------------------------------------------------------------------------
+# verification (paper 2.2.2-2.2.3)
+# --------------------------------------------------------------------------------------------
+def test_verification_two_peaks_and_stall_states(verification):
+    r = verification["results"]
+    d = r["descent"]
+    assert d["two_a_v_peaks"] and d["two_a_ang_peaks"]
+    assert d["second_a_v_peak"]["t_s"] > d["first_a_v_peak"]["t_s"] + 30
+    # paper: 100 % stalled between the peaks, partially at max a_v, ~30 % (model 15 %) at the end
+    sa = r["spanwise_alpha"]
+    assert sa["between the peaks"]["stalled_fraction"] > 0.99
+    assert 0.2 < sa["at max a_v"]["stalled_fraction"] < 0.9
+    assert sa["end (touchdown)"]["stalled_fraction"] < 0.35
+    # CdR rises steeply below lambda ~0.35 (paper: partially stalled for lambda < 0.5)
+    assert r["cdr_lambda"]["lambda_at_a_v_rise"] < 0.5
+    assert r["cdr_lambda"]["cdr_max"] > r["cdr_lambda"]["cdr_final"] > 0.5
+    # fig. 7: stall at the root, driving in the middle, driven at the tip
+    reg = r["regions_end"]
+    assert reg["stall_extent_r_over_R"][1] < reg["driving_extent_r_over_R"][0]
+    assert reg["driving_extent_r_over_R"][1] < reg["driven_extent_r_over_R"][0]
+    assert 0.2 < reg["driven_fraction"] < 0.5 and reg["driving_fraction"] > 0.3
+
+
+def test_verification_mesh_study_converges(verification):
+    m = verification["results"]["mesh"]
+    by_n = {x["n_sections"]: x for x in m["n_sections"]}
+    assert by_n[max(by_n)]["rel_error_vs_finest"] == 0
+    fine = [x for x in m["n_sections"] if x["n_sections"] >= 15]
+    assert all(x["rel_error_vs_finest"] < 2e-3 for x in fine)
+    assert by_n[min(by_n)]["rel_error_vs_finest"] > 0.1  # 5 sections are too coarse: stays stalled
+    tight = [x for x in m["rtol"] if x["rtol"] <= 1e-4]
+    assert all(x["rel_error_vs_tightest"] < 1e-4 for x in tight)
+    evals = [x["n_rhs_evaluations"] for x in sorted(m["rtol"], key=lambda x: x["rtol"])]
+    assert evals == sorted(evals, reverse=True)
+    assert all(x["rel_diff_vs_adaptive"] < 1e-3 for x in m["fixed_step"])
+
+
+def test_verification_inflow_and_cosimulation(verification):
+    r = verification["results"]
+    assert r["inflow"]["touchdown_speed_rel_diff"] < 0.01
+    cs = r["cosimulation"]
+    if cs["available"]:
+        assert abs(cs["touchdown_speed_diff_m_s"]) < 0.05
+        assert abs(cs["touchdown_time_diff_s"]) < 2.0
+    else:
+        assert cs["reason"]
+
+
+# --------------------------------------------------------------------------------------------
+# parametric studies
+# --------------------------------------------------------------------------------------------
+def test_radius_sweep_findings(radius):
+    f = radius["results"]["findings"]
+    assert f["R0p4_positive_first_peak"] is False          # paper: R = 0.4 m cannot decelerate
+    assert f["R0p4_speed_over_max_other"] > 2.0
+    assert f["R3_worse_than_R2"] is True                   # paper: R = 3 m worse than R = 2 m (mass)
+    assert f["R3_both_peaks_lower_than_R2"] is True
+    assert f["speed_decreases_with_R"] and f["second_peak_later_with_R"]
+    assert f["second_peak_decreases_with_R"] and f["max_a_ang_decreases_with_R"]
+    assert f["omega_touchdown_decreases_with_R"]
+    assert f["best_R_m"] == 2.0
+
+
+def test_blades_sweep_findings(blades):
+    r = blades["results"]
+    # model, at the GA pitch: N_b = 4 best, N_b = 5 stays fully stalled (paper: N_b = 5 best)
+    assert r["best_nb_main"] == 4
+    rows = {(x["theta_deg"], x["nb"]): x for x in r["rows"]}
+    assert rows[(-2.8123, 5)]["stays_fully_stalled"]
+    # at theta = -3 deg the stall boundary is out of the way and N_b = 5 is best, as in the paper
+    assert r["best_by_theta"]["-3"]["nb"] == 5
+    speeds = [rows[(-3.0, n)]["touchdown_speed_m_s"] for n in (2, 3, 4, 5)]
+    assert speeds == sorted(speeds, reverse=True)
+    # fig. 9: CdR grows with sigma, nearly in proportion
+    ratio = [rows[(-3.0, n)]["cdr_max_over_sigma"] for n in (2, 3, 4, 5)]
+    assert max(ratio) / min(ratio) < 1.1
+    assert r["trends_unstalled_main"]["cdr_max_increases_with_sigma"]
+
+
+def test_theta_sweep_findings(theta):
+    r = theta["results"]
+    assert theta["parameters"]["thetas_deg"] == [float(x) for x in PAPER_THETAS]
+    assert r["best_in_grid_interior"] and r["best_grid_theta_deg"] == -2.8
+    assert r["stalled_thetas_deg"] == [-2.0]                # paper: -2.8 and -2 (boundary 0.03 deg apart)
+    b = r["stall_boundary"]
+    assert b["grid_bracket_deg"] == [-2.8, -2.0]
+    assert b["hi_deg"] - b["lo_deg"] <= 0.01 + 1e-12
+    assert -2.8 < b["boundary_deg"] < -2.7
+    assert set(r["negative_a_v_period_thetas_deg"]) == {-10.0, -5.0}
+    assert r["max_omega_star_theta_deg"] == -2.8 == r["highest_unstalled_theta_deg"]
+    sp = r["spanwise"]
+    assert sp["-2"]["stalled_fraction"] > 0.99 and sp["-4"]["stalled_fraction"] < 0.2
+    assert sp["-10"]["stalled_fraction"] > sp["-4"]["stalled_fraction"]
+    rows = {x["theta_deg"]: x for x in r["rows"]}
+    assert rows[-2.0]["omega_star_end"] < 0.2 * rows[-2.8]["omega_star_end"]   # sudden drop (fig. 12)
+
+
+# --------------------------------------------------------------------------------------------
+# GA and flare
+# --------------------------------------------------------------------------------------------
+def test_ga_optimum_no_worse_than_paper_design(ga):
+    r = ga["results"]
+    g = r["ga"]
+    assert g["n_evaluations"] == 16 * 7 and g["n_failures"] == 0
+    best = g["best"]
+    assert best["nb"] in (2, 3, 4, 5) and 1.0 <= best["radius_m"] <= 3.0
+    assert r["vs_paper"]["ours_no_worse_than_paper_design_in_model"]
+    assert best["touchdown_speed_m_s"] <= r["paper_design"]["model_touchdown_speed_m_s"]
+    assert abs(r["paper_design"]["model_touchdown_speed_m_s"] - 8.24) < 0.5
+    assert r["optimum_descent"]["batch_vs_descent_rel_diff"] < 1e-3
+    assert len(g["generations"]) == 6
+    bests = [x["best_f"] for x in g["generations"]]
+    assert bests == sorted(bests, reverse=True)
+    cs = r["cosimulation"]
+    if cs["available"]:
+        assert abs(cs["touchdown_speed_diff_m_s"]) < 0.05
+
+
+def test_flare_lowers_touchdown_speed(flare):
+    r = flare["results"]
+    p = r["paper_flare"]
+    assert p["flare_touchdown_speed_m_s"] < p["no_flare_touchdown_speed_m_s"]
+    assert p["reduction_vs_no_flare_percent"] > 10
+    sw = r["sweep"]
+    v = np.array(sw["touchdown_speed_m_s"], dtype=float)
+    assert v.shape == (len(sw["heights_m"]), len(sw["thetas_deg"]))
+    assert sw["best"]["touchdown_speed_m_s"] <= p["flare_touchdown_speed_m_s"]
+    # a steeper flare pitch decelerates harder at the switch
+    g = np.array(sw["peak_g"], dtype=float)
+    assert np.all(np.diff(g[:, :3], axis=1) > 0)
+    o = r["optimal_flare"]
+    if o["available"] and o.get("success"):
+        assert o["replay_touchdown_speed_m_s"] < p["flare_touchdown_speed_m_s"]
+        assert o["replay_peak_g"] <= o["max_g"] * 1.05
+
+
+# --------------------------------------------------------------------------------------------
+# bad parameters stop the notebook at the validation cell
+# --------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("name, params, message", [
+    ("theta_sweep", dict(thetas_deg="[]"), "needs at least 1 value"),
+    ("radius_sweep", dict(radii_m=[1.0, -2.0]), "outside [0.15, 10]"),
+    ("ga_optimisation", dict(radius_bounds_m=[3.0, 1.0]), "inverted or empty bounds"),
+    ("flare", dict(quick="maybe"), "expected a boolean"),
+    ("blades_sweep", dict(bladez=[2, 3]), "unknown parameter(s) ['bladez']"),
+])
+def test_bad_parameters_fail_at_validation(tmp_path, name, params, message):
+    with pytest.raises(papermill.PapermillExecutionError) as exc:
+        execute(name, tmp_path, **params)
+    err = exc.value
+    assert err.ename == "ParameterError"
+    assert message in str(err.evalue)
+    assert err.source.lstrip().startswith("# Parameter validation")  # the cell after the parameters
+    assert not (tmp_path / f"{name}_results.json").exists()
+
+
+# --------------------------------------------------------------------------------------------
+# support code
+# --------------------------------------------------------------------------------------------
+def test_validation_helpers():
+    assert st.as_float_list("x", "[-10, -2.9]") == [-10.0, -2.9]
+    assert st.as_float_list("x", "1, 2") == [1.0, 2.0]
+    assert st.as_float_list("x", 3) == [3.0]
+    assert st.as_bool("q", "true") is True and st.as_bool("q", False) is False
+    assert st.as_int("n", 4.0) == 4
+    assert st.as_bounds("b", "[1, 3]") == (1.0, 3.0)
+    for call, msg in ((lambda: st.as_float_list("x", []), "at least 1"),
+                      (lambda: st.as_float_list("x", [1, 1]), "repeated"),
+                      (lambda: st.as_float_list("x", [1, math.nan]), "finite"),
+                      (lambda: st.as_int("n", 2.5), "integer"),
+                      (lambda: st.as_int("n", True), "integer"),
+                      (lambda: st.as_bounds("b", [2, 2]), "inverted"),
+                      (lambda: st.as_choice("c", "x", ("a", "b")), "one of"),
+                      (lambda: st.as_path("p", "/nonexistent/dir/r.json", ".json"), "does not exist")):
+        with pytest.raises(st.ParameterError, match=msg):
+            call()
+    known = dict(a=1)
+    st.check_unknown_parameters(dict(a=1, PARAMETERS=known, np=np, _x=3, In=[]), known)
+    with pytest.raises(st.ParameterError, match=r"unknown parameter\(s\) \['b'\]"):
+        st.check_unknown_parameters(dict(a=1, b=2.0), known)
+
+
+def test_bisect_boundary():
+    r = st.bisect_boundary(lambda x: x > 0.3, 0.0, 1.0, 1e-3)
+    assert r["lo"] <= 0.3 < r["hi"] and r["hi"] - r["lo"] <= 1e-3
+    with pytest.raises(ValueError):
+        st.bisect_boundary(lambda x: True, 0.0, 1.0, 1e-3)
+
+
+def test_write_results_is_plain_json(tmp_path):
+    p = st.write_results(tmp_path / "r.json", "s", dict(a=np.int64(2)),
+                         dict(x=np.array([1.0, np.nan]), t=(1, 2), f=np.float32(0.5), b=np.bool_(True)))
+    doc = json.loads(Path(p).read_text())
+    assert doc["results"] == dict(x=[1.0, None], t=[1, 2], f=0.5, b=True)
+    assert doc["parameters"] == dict(a=2) and doc["study"] == "s"
+
+
+def _cases():
+    return [dict(design=Design.from_deg(th), scenario=Scenario(), label=th, columns=("t", "v"))
+            for th in (-4.0, -3.0, -2.0)]
+
+
+def test_sweep_runner_on_dask_matches_in_process():
+    local = st.run_sweep(st.descent_task, _cases(), executor=None, progress=False)
+    with st.local_dask_client(n_workers=2, processes=False) as client:
+        via_client = st.run_sweep(st.descent_task, _cases(), executor=client, progress=False)
+        via_executor = st.run_sweep(st.descent_task, _cases(), executor=st.dask_executor(client),
+                                    progress=False)
+    for a, b, c in zip(local, via_client, via_executor):
+        assert a["label"] == b["label"] == c["label"]
+        assert a["summary"]["touchdown_speed_m_s"] == b["summary"]["touchdown_speed_m_s"] \
+            == c["summary"]["touchdown_speed_m_s"]
+        np.testing.assert_array_equal(a["table"]["v"], b["table"]["v"])
+
+
+def test_sweep_runner_processes_and_errors():
+    cases = _cases()[:2] + [dict(design=Design(radius_m=0.05, chord_m=0.01), label="bad")]
+    out = st.run_sweep(st.descent_task, cases, executor="processes", max_workers=2, progress=False)
+    assert [o["label"] for o in out] == [-4.0, -3.0, "bad"]
+    assert out[0]["error"] is None and "root_cutout" in out[2]["error"]
+    with pytest.raises(ValueError, match="executor"):
+        st.run_sweep(st.descent_task, cases, executor="threads")

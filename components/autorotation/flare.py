@@ -47,6 +47,7 @@ from .descent import G0, Design, DescentModel, Scenario, simulate_descent
 PAPER_FLARE_MAX_G = 2.24  # the paper's step-flare peak (section 3.4.1)
 DEFAULT_FLARE_HEIGHT_M = 20.0
 REFERENCE_RTOL = 1e-7  # tolerance of the reference (no-flare, step-flare) and replay simulations
+REPLAY_MODE = "time"  # the pitch schedule is replayed against the time since the flare start
 
 
 # --------------------------------------------------------------------------------------------
@@ -767,14 +768,229 @@ def _diagnose(res, st, u_max, th_lo, th_hi):
 # --------------------------------------------------------------------------------------------
 # replay through the simulation
 # --------------------------------------------------------------------------------------------
-def replay_fast(result: OptimalFlareResult, mode: str = "height", rtol: float = REFERENCE_RTOL,
+def replay_fast(result: OptimalFlareResult, mode: str = REPLAY_MODE, rtol: float = REFERENCE_RTOL,
                 output_dt: float = 0.01):
     """Replay the optimal pitch schedule through the numpy simulation
     (:func:`descent.simulate_descent` with ``theta_schedule``) from apogee: the design pitch above
-    the flare height, the optimal one below (against height by default, see
-    :meth:`OptimalFlareResult.theta_schedule`).  Returns the DescentResult; its flare event marks
-    the flare start."""
+    the flare height, the optimal one below, against the time since the flare start (default) or
+    the height (:meth:`OptimalFlareResult.theta_schedule`).  Returns the DescentResult; its flare
+    event (a no-op pitch switch) marks the flare start."""
     sc = _flare_scenario(replace(result.scenario, flare_height_m=None),
                          result.settings.flare_height_m, result.design.theta_rad)
     return simulate_descent(result.design, sc, rtol=rtol, output_dt=output_dt,
                             theta_schedule=result.theta_schedule(mode))
+
+
+def replay_cosim(result: OptimalFlareResult, mode: str = REPLAY_MODE, rtol: float = 1e-4,
+                 fmu_dir=None, **kw):
+    """Replay the optimal pitch schedule through the FMU co-simulation
+    (:func:`master.simulate_cosim`: atmosphere.fmu, rotor.fmu, body.fmu).
+
+    The master has no pitch-schedule argument; its ``input_hook(component, t, inputs)`` (meant
+    for fault injection) may rewrite the inputs a component gets at the start of every
+    communication step, so the hook sets the rotor's ``theta`` input from the schedule: zero-order
+    hold over each communication step.  The schedule clock starts at the co-simulation's own
+    flare crossing (the first step that starts at h <= h_flare; the master locates the crossing
+    to 1 cm, the scenario's flare pitch being the design pitch, i.e. a no-op switch), so that a
+    slightly different flare time of the co-simulation does not shift the schedule.  The master
+    records its own theta in the table, so the ``theta`` column of the returned result is
+    overwritten with the scheduled pitch.  Raises RuntimeError if the master is not available.
+    """
+    try:
+        from .master import simulate_cosim
+    except Exception as exc:  # noqa: BLE001
+        raise RuntimeError(f"FMU co-simulation not available: {type(exc).__name__}: {exc}") from exc
+    import inspect
+
+    if "input_hook" not in inspect.signature(simulate_cosim).parameters:
+        raise RuntimeError("master.simulate_cosim has no input_hook: cannot drive theta")
+    hf = result.settings.flare_height_m
+    sched = result.theta_schedule(mode)
+    state = {"t0": None, "h": None}
+
+    def hook(component, t, inputs):
+        if component == "atmosphere":
+            state["h"] = float(inputs["h"])
+            if state["t0"] is None and state["h"] <= hf + 0.02:  # master: crossing to 1 cm
+                state["t0"] = t
+        elif component == "rotor" and state["t0"] is not None:
+            tt = result.start["t"] + (t - state["t0"])  # schedule time of the fast path
+            inputs["theta"] = sched(tt, state["h"])
+
+    sc = _flare_scenario(replace(result.scenario, flare_height_m=None), hf, result.design.theta_rad)
+    res = simulate_cosim(result.design, sc, rtol=rtol, fmu_dir=fmu_dir, input_hook=hook, **kw)
+    t0 = res.summary["flare_start_time_s"]
+    if t0 is not None:
+        tab = res.table
+        on = tab["t"] >= t0
+        th = np.full(tab["t"].shape, result.design.theta_rad)
+        th[on] = result.theta_of_time(tab["t"][on] - t0) if mode == "time" else \
+            result.theta_of_height(tab["h"][on])
+        tab["theta"] = th
+    return res
+
+
+# --------------------------------------------------------------------------------------------
+# comparison no flare / step flare / optimal flare, plot, CLI
+# --------------------------------------------------------------------------------------------
+@dataclass
+class FlareComparison:
+    """No flare, the paper's step flare and the optimal flare of one design (DescentResults for
+    the first two and for the replay of the third)."""
+
+    optimal: OptimalFlareResult
+    no_flare: object
+    step: object
+    replay: object | None
+    replay_mode: str
+    step_theta_rad: float
+
+    def table(self) -> dict:
+        t0 = self.optimal.start["t"]
+        rows = dict(no_flare=flare_metrics(self.no_flare, t0),
+                    step_flare=flare_metrics(self.step, self.step.summary["flare_start_time_s"]))
+        o = self.optimal
+        rows["optimal_flare"] = dict(touchdown_speed_m_s=o.touchdown_speed_m_s, peak_g=o.peak_g,
+                                     flare_duration_s=o.flare_duration_s,
+                                     omega_touchdown_rad_s=o.omega_touchdown_rad_s)
+        if self.replay is not None:
+            rows["optimal_flare_replay"] = flare_metrics(
+                self.replay, self.replay.summary["flare_start_time_s"])
+        return rows
+
+    def summary(self) -> dict:
+        o = self.optimal
+        out = o.summary()
+        rows = self.table()
+        rp = rows.get("optimal_flare_replay")
+        out.update(
+            replay_mode=self.replay_mode,
+            replay_touchdown_speed_m_s=None if rp is None else rp["touchdown_speed_m_s"],
+            replay_peak_g=None if rp is None else rp["peak_g"],
+            replay_error_m_s=None if rp is None else rp["touchdown_speed_m_s"] - o.touchdown_speed_m_s,
+            step_flare_theta_deg=math.degrees(self.step_theta_rad),
+            step_flare_touchdown_speed_m_s=rows["step_flare"]["touchdown_speed_m_s"],
+            step_flare_peak_g=rows["step_flare"]["peak_g"],
+            step_flare_duration_s=rows["step_flare"]["flare_duration_s"],
+            no_flare_touchdown_speed_m_s=rows["no_flare"]["touchdown_speed_m_s"],
+            no_flare_peak_g_last_metres=rows["no_flare"]["peak_g"],
+            comparison=rows,
+        )
+        return out
+
+    def plot(self, path=None):
+        """theta, v, a_v, omega against the time since the flare start, for the three flares."""
+        import matplotlib
+
+        if path is not None:
+            matplotlib.use("Agg", force=False)
+        import matplotlib.pyplot as plt
+
+        o = self.optimal
+        t0 = o.start["t"]
+        fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+        series = [("no flare", self.no_flare, t0, "0.5", "-"),
+                  (f"step flare ({math.degrees(self.step_theta_rad):g} deg)", self.step,
+                   self.step.summary["flare_start_time_s"], "tab:blue", "-")]
+        if self.replay is not None:
+            series.append(("optimal, replayed", self.replay,
+                           self.replay.summary["flare_start_time_s"], "tab:red", "-"))
+        lead = 0.5
+        for (ax, key, scale, label) in zip(axes.ravel(), ("theta", "v", "a_v", "omega"),
+                                           (180 / math.pi, 1.0, 1 / G0, 1.0),
+                                           ("theta [deg]", "v [m/s]", "a_v [g]", "omega [rad/s]")):
+            for name, res, ts, color, ls in series:
+                tab = res.table
+                on = tab["t"] >= ts - lead
+                ax.plot(tab["t"][on] - ts, tab[key][on] * scale, color=color, ls=ls, label=name)
+            arr = {"theta": o.theta, "v": o.v, "a_v": o.a_v, "omega": o.omega}[key]
+            ax.plot(o.t, arr * scale, "o", ms=2.5, color="tab:red", label="optimal (OCP nodes)")
+            ax.set_ylabel(label)
+            ax.grid(True, alpha=0.3)
+        axes[1, 0].axhline(o.settings.max_g, color="k", lw=0.8, ls="--", label="g limit")
+        for ax in axes[1]:
+            ax.set_xlabel("time since the flare start [s]")
+        axes[0, 1].legend(fontsize=8)
+        fig.suptitle(f"optimal collective flare below {o.settings.flare_height_m:g} m: touchdown "
+                     f"{o.touchdown_speed_m_s:.2f} m/s (OCP), peak {o.peak_g:.2f} g")
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=120)
+            plt.close(fig)
+        return fig
+
+
+def compare_flares(design: Design = Design(), scenario: Scenario = Scenario(),
+                   settings: FlareSettings | None = None, step_theta_rad: float = 0.0,
+                   replay: bool = True, replay_mode: str = REPLAY_MODE, **overrides):
+    """Solve the optimal flare and put it next to no flare and the step flare (to
+    ``step_theta_rad`` at the same height); replay the optimum through the fast path."""
+    opt = solve_optimal_flare(design, scenario, settings, **overrides)
+    sc = replace(opt.scenario, flare_height_m=None)
+    hf = opt.settings.flare_height_m
+    nf = no_flare_descent(design, sc, hf)[0]
+    step = step_flare_descent(design, sc, hf, float(step_theta_rad))
+    rp = replay_fast(opt, replay_mode) if (replay and opt.converged) else None
+    return FlareComparison(opt, nf, step, rp, replay_mode, float(step_theta_rad))
+
+
+def cmd_optimal_flare(a):
+    import json
+
+    from .cli import design_and_scenario
+
+    design, sc = design_and_scenario(a)
+    settings = FlareSettings(
+        max_g=a.max_g, rate_limit_deg_s=a.rate_limit_deg_s,
+        flare_height_m=a.flare_height if a.flare_height is not None else DEFAULT_FLARE_HEIGHT_M,
+        max_touchdown_speed_m_s=None if a.max_touchdown_speed < 0 else a.max_touchdown_speed,
+        theta_min_deg=a.theta_min_deg, theta_max_deg=a.theta_max_deg,
+        n_elements=a.elements).validate()
+    cmp_ = compare_flares(design, sc, settings, step_theta_rad=math.radians(a.flare_theta_deg),
+                          replay=not a.no_replay, replay_mode=a.replay_mode)
+    if a.plot:
+        cmp_.plot(a.plot)
+    s = cmp_.summary()
+    if a.json:
+        from .studies import to_jsonable
+
+        print(json.dumps(to_jsonable(s)))
+    else:
+        print("optimal collective flare (casadi + IPOPT, Radau collocation)")
+        print(f"  {s['message']}")
+        fmt = lambda x: "-" if x is None else f"{x:10.4f}"
+        print(f"  {'':24s} {'touchdown m/s':>14s} {'peak g':>10s} {'duration s':>11s}")
+        for name, row in s["comparison"].items():
+            print(f"  {name:24s} {fmt(row['touchdown_speed_m_s']):>14s} {fmt(row['peak_g']):>10s}"
+                  f" {fmt(row['flare_duration_s']):>11s}")
+        print(f"  solve time {s['solve_time_s']:.2f} s ({s['iterations']} iterations), "
+              f"build {s['build_time_s']:.2f} s")
+    return 0 if s["success"] else 1
+
+
+def register_cli(subparsers):
+    """``autorotation optimal-flare``: called by :mod:`autorotation.cli`."""
+    from .cli import add_design_options
+
+    p = subparsers.add_parser("optimal-flare",
+                              help="optimal collective-pitch flare (casadi + IPOPT) vs step flare")
+    add_design_options(p)
+    g = p.add_argument_group("optimal flare (--flare-height: where it starts, default 20 m; "
+                             "--flare-theta-deg: the step flare compared with)")
+    g.add_argument("--max-g", type=float, default=PAPER_FLARE_MAX_G, metavar="G",
+                   help="peak deceleration limit a_v/g0 (default: the paper's step-flare peak, 2.24)")
+    g.add_argument("--rate-limit-deg-s", type=float, default=30.0, metavar="DEG_S",
+                   help="pitch actuator rate limit [deg/s]")
+    g.add_argument("--theta-min-deg", type=float, default=-10.0, metavar="DEG")
+    g.add_argument("--theta-max-deg", type=float, default=20.0, metavar="DEG")
+    g.add_argument("--max-touchdown-speed", type=float, default=1.0, metavar="M_S",
+                   help="touchdown-speed requirement [m/s] (exit status 1 if not met; "
+                        "negative: none)")
+    g.add_argument("--elements", type=int, default=FlareSettings.n_elements,
+                   help="collocation elements")
+    g.add_argument("--replay-mode", choices=("time", "height"), default=REPLAY_MODE,
+                   help="replay the pitch schedule against time since the flare start or height")
+    g.add_argument("--no-replay", action="store_true", help="skip the fast-path replay")
+    p.add_argument("--json", action="store_true", help="print the results as one JSON object")
+    p.add_argument("--plot", metavar="FILE.png", help="theta, v, a_v, omega panels to FILE.png")
+    p.set_defaults(func=cmd_optimal_flare)

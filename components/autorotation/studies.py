@@ -762,7 +762,7 @@ def compare_runs(fast, other):
         max_abs_dv_m_s=float(dv.max()) if dv.size else None,
         max_abs_dh_m=float(dh.max()) if dh.size else None,
     )
-    for k in ("max_decel_m_s2", "omega_touchdown_rad_s"):
+    for k in ("max_decel_m_s2", "omega_touchdown_rad_s", "wall_time_s"):
         if k in sa and sb is not None and k in sb:
             out[f"fast_{k}"], out[f"other_{k}"] = sa[k], sb[k]
     return out

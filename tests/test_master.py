@@ -125,6 +125,20 @@ def test_tighter_tolerance_is_more_accurate(reference):
     assert errs[1] < errs[0]
 
 
+def test_predictor_corrector_coupling_is_second_order_and_accurate(reference):
+    ref = reference["no_flare"]["touchdown_time_s"]
+    e = {(c, H): rel(simulate_cosim(GA, NO_FLARE, fixed_step=H, coupling=c).summary
+                     ["touchdown_time_s"], ref) for c in ("gs", "pc") for H in (0.2, 0.1)}
+    assert 1.7 < e[("gs", 0.2)] / e[("gs", 0.1)] < 2.3  # first order
+    assert e[("pc", 0.2)] < e[("gs", 0.2)] / 5 and e[("pc", 0.1)] < e[("gs", 0.1)] / 10
+    a = simulate_cosim(GA, FLARE, coupling="pc").summary
+    ref_f = reference["flare"]
+    assert rel(a["touchdown_speed_m_s"], ref_f["touchdown_speed_m_s"]) < 0.005
+    assert rel(a["touchdown_time_s"], ref_f["touchdown_time_s"]) < 0.005
+    with pytest.raises(ValueError, match="coupling"):
+        CoSimulation(GA, NO_FLARE, coupling="jacobi")
+
+
 # --- rejection and rollback -------------------------------------------------------------------
 def test_huge_first_step_is_rejected_and_rolled_back(adaptive):
     res = simulate_cosim(GA, NO_FLARE, control=StepControl(rtol=DEFAULT_RTOL, h_init=4.0))

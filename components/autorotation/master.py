@@ -15,8 +15,24 @@ The order atmosphere -> rotor -> body gives every component the freshest values 
 atmosphere needs only h, known at t; the rotor needs the atmosphere at h(t) and the descent speed
 v(t); the body then gets the rotor's thrust at the *end* of the step (omega(t + H)), not the one
 of the previous step.  The only lag left is in V_c and in rho, mu, g, which are held at their
-values of time t over the step (zero-order hold; no input extrapolation).  The scheme is
-therefore first order in H, whatever the FMUs do inside: the local error of a step is O(H^2).
+values of time t over the step (zero-order hold; no input extrapolation: pythonfmu FMUs cannot
+interpolate inputs).  This coupling, ``coupling="gs"`` (the default), is therefore first order in
+H, whatever the FMUs do inside: the local error of a step is O(H^2).
+
+``coupling="pc"`` (optional, second order): each communication step is a predictor-corrector pair
+of such Gauss-Seidel passes.  The predictor pass above gives h(t + H), v(t + H); all three FMUs are
+rolled back (fmi2SetFMUstate) and the corrector pass holds the inputs at better constants: the
+atmosphere at the midpoint height, V_c at the midpoint speed, and the body's thrust at the
+trapezoidal mean of the thrust at t and at t + H (the rotor's output after its step, read with the
+predicted V_c and air at t + H).  Inputs are still held constant over the step; the local error
+is O(H^3), at twice the cost per step.  See build_tools/benchmark_cosim.py for when it pays.
+
+Internal steps: in adaptive mode the master sets the components' ``dt_internal`` to H_max, i.e. one
+RK4 substep of the rotor's omega and of the body's (h, v) per communication step, so the step-
+doubling estimate measures the components' integration error together with the coupling error
+and the step control governs both.  Deployment is commanded by the master through the rotor's
+input ``deployed`` (the rotor's own ``t_deploy`` clock is disabled); theta is a rotor input set by
+the master (the flare).
 
 Modes (:meth:`CoSimulation.run`):
 
@@ -32,7 +48,7 @@ adaptive (default)
     error estimate ``err``.  err <= 1: accept the more accurate two-half-step solution (the FMUs
     are already there).  err > 1: roll all three FMUs back and retry with a smaller H.  The next H
     follows a PI controller (Gustafsson, Hairer & Wanner II.4 with k = 2, the order of the local
-    error of a first-order scheme)::
+    error of the first-order coupling; k = 3 for ``coupling="pc"``)::
 
         H_new = H min(fac_max, max(fac_min, 0.9 err^(-0.7/k) err_prev^(0.4/k)))
 
@@ -56,7 +72,8 @@ Results: a :class:`CosimResult`, a :class:`~autorotation.descent.DescentResult` 
 the fast path's columns (one row per accepted communication point; the rotor's outputs at a point
 were computed with V_c and rho held from the start of the step ending there) and whose summary is
 :func:`autorotation.descent.summarise` plus the step statistics ``n_steps_accepted``,
-``n_steps_rejected``, ``n_fmu_steps`` (coupled steps, trial steps included) and ``wall_time_s``.
+``n_steps_rejected``, ``n_fmu_steps`` (Gauss-Seidel passes over the three FMUs, every trial and
+predictor included) and ``wall_time_s``.
 """
 from __future__ import annotations
 
@@ -76,6 +93,7 @@ import numpy as np
 from .descent import G0, Design, DescentResult, Scenario, summarise
 
 COMPONENTS = ("atmosphere", "rotor", "body")
+COUPLINGS = ("gs", "pc")  # plain Gauss-Seidel (order 1), predictor-corrector Gauss-Seidel (order 2)
 DEFAULT_RTOL = 1e-3
 FLARE_TOL_M = 0.01  # flare start located to 1 cm
 TOUCHDOWN_TOL_M = 0.001  # touchdown located to 1 mm
@@ -335,6 +353,56 @@ class Component:
                 self.fmu.freeInstance()
 
 
+def parameter_values(design: Design, scenario: Scenario, variables: dict, internal_step=None,
+                     deploy_by_input: bool = True) -> dict:
+    """The component parameters for ``design`` in ``scenario``: {component: {name: value}}.
+
+    ``variables``: {component: {name: fmpy ModelVariable}} (from the model descriptions); names
+    are matched against it, so older and newer FMU variants both work (e.g. the inflow model as a
+    String ``inflow`` or an Integer index ``inflow_model``).  ``deploy_by_input``: the master
+    commands the deployment through the rotor's Boolean input ``deployed`` (the rotor's own
+    ``t_deploy`` is then disabled, set to 1e300); else (a tool without our master: libcosim, SSP)
+    the rotor deploys itself at ``t_deploy``.  ``internal_step``: the components' ``dt_internal``
+    (None: the FMUs' default).  Raises ValueError if an FMU lacks a parameter the case needs.
+    """
+    from .atmosphere import MODELS
+    from .inflow import INFLOW_MODELS
+
+    d, sc, st = design, scenario, scenario.stage
+    by_input = deploy_by_input and "deployed" in variables["rotor"]
+    table = [  # (component, candidate names, value, required, choices)
+        ("rotor", ("nb",), int(d.nb), True, None),
+        ("rotor", ("radius",), float(d.radius_m), True, None),
+        ("rotor", ("chord",), float(d.chord_m), True, None),
+        ("rotor", ("root_cutout",), float(d.root_cutout_m), False, None),
+        ("rotor", ("n_sections",), int(d.n_sections), False, None),
+        ("rotor", ("inflow", "inflow_model"), sc.inflow, sc.inflow != "paper", INFLOW_MODELS),
+        ("rotor", ("omega0",), 0.0, False, None),
+        ("rotor", ("t_deploy",), 1e300 if by_input else float(sc.t_deploy_s), not by_input, None),
+        ("atmosphere", ("model", "atmosphere"), sc.atmosphere, sc.atmosphere != "thesis", MODELS),
+        ("body", ("h0",), float(sc.h0_m), True, None),
+        ("body", ("v0",), float(sc.v0_m_s), False, None),
+        ("body", ("stage_mass", "m_stage"), float(st.mass_kg), False, None),
+        ("body", ("stage_length", "length"), float(st.length_m), False, None),
+        ("body", ("stage_diameter", "diameter"), float(st.diameter_m), False, None),
+    ]
+    if internal_step is not None:
+        table += [("rotor", ("dt_internal",), float(internal_step), False, None),
+                  ("body", ("dt_internal",), float(internal_step), False, None)]
+    out = {c: {} for c in variables}
+    for cname, names, value, required, choices in table:
+        vs = variables[cname]
+        hit = [n for n in names if n in vs and vs[n].causality == "parameter"]
+        if not hit:
+            if required:
+                raise ValueError(f"{cname}.fmu has no parameter {names[0]!r}, needed for {value!r}")
+            continue
+        if choices is not None and vs[hit[0]].type in ("Integer", "Enumeration"):
+            value = list(choices).index(value)
+        out[cname][hit[0]] = value
+    return out
+
+
 # --------------------------------------------------------------------------------------------
 # the master
 # --------------------------------------------------------------------------------------------
@@ -350,7 +418,7 @@ class StepControl:
     fac_min: float = 0.2
     fac_max: float = 2.0
     safety: float = 0.9
-    k: float = 2.0  # order of the local error (first-order coupling)
+    k: float | None = None  # order of the local error; None: 2 for coupling "gs", 3 for "pc"
 
     def validate(self):
         if not (np.isfinite(self.rtol) and 1e-10 <= self.rtol <= 0.1):
@@ -387,7 +455,10 @@ class CoSimulation:
     """
 
     def __init__(self, design: Design = Design(), scenario: Scenario = Scenario(), fmu_dir=None,
-                 input_hook=None, log_echo=None):
+                 input_hook=None, log_echo=None, coupling: str = "gs"):
+        if coupling not in COUPLINGS:
+            raise ValueError(f"coupling must be one of {COUPLINGS}, got {coupling!r}")
+        self.coupling = coupling
         self.design = design
         self.design.geometry()  # validates
         self.scenario = scenario.validate()
@@ -427,57 +498,18 @@ class CoSimulation:
         except Exception:
             pass
 
-    def _parameters(self):
-        """(component, candidate FMU names, value, required, choices) for every parameter we set.
-
-        A value with ``choices`` is a model name: set as a String, or as its index into
-        ``choices`` if the FMU declares the parameter as an Integer."""
-        from .atmosphere import MODELS
-        from .inflow import INFLOW_MODELS
-
-        d, sc, st = self.design, self.scenario, self.scenario.stage
-        p = [
-            ("rotor", ("nb",), int(d.nb), True, None),
-            ("rotor", ("radius",), d.radius_m, True, None),
-            ("rotor", ("chord",), d.chord_m, True, None),
-            ("rotor", ("root_cutout",), d.root_cutout_m, False, None),
-            ("rotor", ("n_sections",), int(d.n_sections), False, None),
-            ("rotor", ("inflow", "inflow_model"), sc.inflow, sc.inflow != "paper", INFLOW_MODELS),
-            ("rotor", ("omega0",), 0.0, False, None),
-            # deployment is the master's time event, commanded through the input 'deployed' when
-            # the rotor has one (its own t_deploy then disabled); else the rotor's clock does it
-            ("rotor", ("t_deploy",), 1e300 if self.comp["rotor"].has("deployed") else
-             sc.t_deploy_s, False, None),
-            ("atmosphere", ("model", "atmosphere"), sc.atmosphere, sc.atmosphere != "thesis",
-             MODELS),
-            ("body", ("h0",), sc.h0_m, True, None),
-            ("body", ("v0",), sc.v0_m_s, False, None),
-            ("body", ("stage_mass", "m_stage"), st.mass_kg, False, None),
-            ("body", ("stage_length", "length"), st.length_m, False, None),
-            ("body", ("stage_diameter", "diameter"), st.diameter_m, False, None),
-        ]
-        if self.internal_step is not None:
-            p += [("rotor", ("dt_internal",), self.internal_step, False, None),
-                  ("body", ("dt_internal",), self.internal_step, False, None)]
-        return p
-
     def setup(self, stop_time=None, internal_step=None):
         """Set parameters, initialise the three FMUs, read the initial state (t = 0).
 
         internal_step: the components' largest internal substep ``dt_internal`` (s); None keeps
         the FMUs' default (0.05 s)."""
         self.internal_step = internal_step
-        for cname, names, value, required, choices in self._parameters():
-            c = self.comp[cname]
-            hit = [n for n in names if c.has(n) and c.vars[n].causality == "parameter"]
-            if not hit:
-                if required:
-                    raise ValueError(f"{cname}.fmu has no parameter {names[0]!r}, needed for "
-                                     f"{value!r}")
-                continue
-            if choices is not None and c.vars[hit[0]].type == "Integer":
-                value = list(choices).index(value)
-            c.set(hit[0], value)
+        values = parameter_values(self.design, self.scenario,
+                                  {n: c.vars for n, c in self.comp.items()},
+                                  internal_step=internal_step, deploy_by_input=True)
+        for cname, params in values.items():
+            for name, value in params.items():
+                self.comp[cname].set(name, value)
         for c in self.comp.values():
             c.initialize(0.0, stop_time)
         atm, rot, bod = self.comp["atmosphere"], self.comp["rotor"], self.comp["body"]
@@ -493,6 +525,7 @@ class CoSimulation:
         rout = ["omega", "thrust", "torque", "domega_dt", "v_i", "U_P", "CdR", "lambda_axial",
                 "stalled_fraction"]
         self._rot_out = rot.real_port([n for n in rout if rot.has(n)])
+        self._rot_thrust = rot.real_port(["thrust"])
         self._rot_const = rot.real_port([n for n in ("m_recovery", "I_rotor") if rot.has(n)])
         bin_ = [n for n in ("thrust", "rho", "g", "m_recovery") if bod.has(n)]
         self._bod_in = bod.real_port(bin_)
@@ -543,23 +576,50 @@ class CoSimulation:
         return [d[n] for n in names]
 
     def _coupled_step(self, t, H):
-        """Gauss-Seidel step [t, t + H] from the state in ``self.cache``; updates the cache."""
+        """One coupled step [t, t + H] from the state in ``self.cache`` (updated): a plain
+        Gauss-Seidel pass (coupling "gs") or a predictor-corrector pair of them ("pc")."""
+        if self.coupling == "gs":
+            self._gs_pass(t, H)
+            return
+        c0 = dict(self.cache)
+        states = tuple(c.get_state() for c in self.comp.values())
+        try:
+            T_start = self._gs_pass(t, H, want_start_thrust=True)  # predictor
+            h1, v1, _ = self._y(t + H)
+            for comp, st in zip(self.comp.values(), states):
+                comp.set_state(st)
+            self.cache = c0
+            self._gs_pass(t, H, corrector=dict(h_mid=max(0.5 * (c0["h"] + h1), 0.0),
+                                              v_mid=0.5 * (c0["v"] + v1), v_end=v1,
+                                              h_end=max(h1, 0.0), T_start=T_start))
+        finally:
+            for comp, st in zip(self.comp.values(), states):
+                comp.free_state(st)
+
+    def _gs_pass(self, t, H, want_start_thrust=False, corrector=None):
+        """Gauss-Seidel pass atmosphere -> rotor -> body over [t, t + H]; updates the cache.
+
+        Inputs are held over the step.  Plain pass: at their values at t (h, v from the body, the
+        atmosphere at h(t)), except the body's thrust, which is the rotor's output at the end of
+        its step (the freshest value).  Corrector pass (``corrector`` from a predictor pass): held
+        at the midpoint values h_mid, v_mid, and the body's thrust held at the trapezoidal mean of
+        the thrust at t and at t + H (rotor output after its step, read with V_c = v_end)."""
         c = self.cache
         atm, rot, bod = self.comp["atmosphere"], self.comp["rotor"], self.comp["body"]
         hook = self.input_hook
         self.n_coupled += 1
-        # 1. atmosphere at h(t)
-        vals = [c["h"]]
+        # 1. atmosphere at h(t) (corrector: at the midpoint height)
+        vals = [c["h"] if corrector is None else corrector["h_mid"]]
         if hook:
             vals = self._hook("atmosphere", t, self._atm_in[3], vals)
         atm.set_reals(self._atm_in, vals)
         atm.do_step(t, H)
         rho, mu, g = atm.get_reals(self._atm_out)
         c["rho"], c["mu"], c["g"] = rho, mu, g
-        c["h_atm"] = c["h"]
-        # 2. rotor with V_c = v(t), theta, weight, deployment flag
-        src = {"V_c": c["v"], "rho": rho, "mu": mu, "theta": self.theta,
-               "weight": self.mass_kg * g}
+        c["h_atm"] = vals[0]
+        # 2. rotor with V_c = v(t) (corrector: v_mid), theta, weight, deployment flag
+        src = {"V_c": c["v"] if corrector is None else corrector["v_mid"], "rho": rho, "mu": mu,
+               "theta": self.theta, "weight": self.mass_kg * g}
         vals = [src[n] for n in self._rot_in[3]]
         if hook:
             vals = self._hook("rotor", t, self._rot_in[3], vals)
@@ -568,16 +628,27 @@ class CoSimulation:
             rot.set_bools(self._rot_dep, [self.deployed])
         elif self._rot_dep_real is not None:
             rot.set_reals(self._rot_dep_real, [1.0 if self.deployed else 0.0])
+        T_start = rot.get_reals(self._rot_thrust)[0] if want_start_thrust else None
         rot.do_step(t, H)
+        if corrector is not None:
+            # the thrust at t + H: omega(t + H), the predicted v(t + H) and the air at the
+            # predicted h(t + H) (direct feedthrough, read without stepping the atmosphere)
+            atm.set_reals(self._atm_in, [corrector["h_end"]])
+            rho1, mu1, g1 = atm.get_reals(self._atm_out)
+            src.update(V_c=corrector["v_end"], rho=rho1, mu=mu1, weight=self.mass_kg * g1)
+            rot.set_reals(self._rot_in, [src[n] for n in self._rot_in[3]])
         c.update(zip(self._rot_out[3], rot.get_reals(self._rot_out)))
-        # 3. body with the fresh thrust
-        src = {"thrust": c.get("thrust", 0.0), "rho": rho, "g": g, "m_recovery": self.m_recovery}
+        # 3. body with the fresh thrust (corrector: the mean over the step)
+        thrust = c.get("thrust", 0.0) if corrector is None else \
+            0.5 * (corrector["T_start"] + c.get("thrust", 0.0))
+        src = {"thrust": thrust, "rho": rho, "g": g, "m_recovery": self.m_recovery}
         vals = [src[n] for n in self._bod_in[3]]
         if hook:
             vals = self._hook("body", t, self._bod_in[3], vals)
         bod.set_reals(self._bod_in, vals)
         bod.do_step(t, H)
         self._read_body(c)
+        return T_start
 
     # --- snapshots ----------------------------------------------------------------------------
     def _snapshot(self):
@@ -730,6 +801,9 @@ class CoSimulation:
     def configure(self, control: StepControl | None = None):
         """Adaptive step control for :meth:`advance_to` (default :class:`StepControl`)."""
         self.control = (control or StepControl()).validate()
+        if self.control.k is None:
+            self.control = StepControl(**{**self.control.__dict__,
+                                          "k": 2.0 if self.coupling == "gs" else 3.0})
         self._H = self.control.h_init
         self._err_prev = 1.0
         self._just_rejected = False
@@ -889,14 +963,15 @@ class CoSimulation:
 
 def simulate_cosim(design: Design = Design(), scenario: Scenario = Scenario(), fixed_step=None,
                    rtol=DEFAULT_RTOL, fmu_dir=None, control: StepControl | None = None,
-                   input_hook=None, internal_step="auto") -> CosimResult:
+                   input_hook=None, internal_step="auto", coupling="gs") -> CosimResult:
     """One descent through the three FMUs (module docstring); returns a :class:`CosimResult`.
 
     ``fixed_step`` (s) selects the fixed-step mode, else adaptive with ``rtol`` (or ``control``).
     The wall time in the summary includes loading and instantiating the FMUs.
     """
     t0 = time.perf_counter()
-    with CoSimulation(design, scenario, fmu_dir=fmu_dir, input_hook=input_hook) as m:
+    with CoSimulation(design, scenario, fmu_dir=fmu_dir, input_hook=input_hook,
+                      coupling=coupling) as m:
         if control is None and fixed_step is None:
             control = StepControl(rtol=rtol)
         res = m.run(fixed_step=fixed_step, control=control, internal_step=internal_step)
@@ -919,7 +994,8 @@ def cmd_cosim(a):
         raise ValueError(f"--fixed-step must be > 0 s, got {a.fixed_step!r}")
     try:
         res = simulate_cosim(design, sc, fixed_step=a.fixed_step,
-                             rtol=DEFAULT_RTOL if a.rtol is None else a.rtol, fmu_dir=a.fmu_dir)
+                             rtol=DEFAULT_RTOL if a.rtol is None else a.rtol, fmu_dir=a.fmu_dir,
+                             coupling=a.coupling)
     except (CosimError, FileNotFoundError) as e:
         print(f"autorotation: error: {e}", file=sys.stderr)
         return 1
@@ -930,7 +1006,8 @@ def cmd_cosim(a):
         print(json.dumps(s, default=float))
         return 0
     mode = (f"fixed step {a.fixed_step:g} s" if a.fixed_step is not None else
-            f"adaptive, rtol {DEFAULT_RTOL if a.rtol is None else a.rtol:g}")
+            f"adaptive, rtol {DEFAULT_RTOL if a.rtol is None else a.rtol:g}") + \
+        f", coupling {a.coupling}"
     print(f"co-simulation of atmosphere.fmu, rotor.fmu, body.fmu ({mode})")
     for k in SUMMARY_KEYS:
         print(f"  {k:24s} {s[k]:12.4f}")
@@ -952,6 +1029,9 @@ def register_cli(subparsers):
                    help="fixed communication step [s] (default: adaptive)")
     g.add_argument("--rtol", type=float, default=None, metavar="TOL",
                    help=f"adaptive step control relative tolerance (default {DEFAULT_RTOL:g})")
+    p.add_argument("--coupling", choices=COUPLINGS, default="gs",
+                   help="gs: Gauss-Seidel, inputs held at their start values (first order, "
+                        "default); pc: predictor-corrector Gauss-Seidel (second order, 2x cost)")
     p.add_argument("--fmu-dir", default=None, metavar="DIR",
                    help="directory holding atmosphere.fmu, rotor.fmu, body.fmu (default: fmus/)")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")

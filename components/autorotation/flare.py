@@ -279,7 +279,7 @@ class FlareSettings:
     n_elements: int = 30
     degree: int = 3
     regularisation: float = 1e-3
-    smooth_width: float = 0.05
+    smooth_width: float = 0.1
     tf_max_s: float = 60.0
     max_iter: int = 500
     tol: float = 1e-8

@@ -1,0 +1,309 @@
+"""Optimal collective flare (issue 5): symbolic physics == numpy physics, the OCP, its replay
+through the fast path and the FMU co-simulation, failure reports, CLI, notebook."""
+import contextlib
+import io
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+casadi = pytest.importorskip("casadi")
+
+from autorotation import flare as fl  # noqa: E402
+from autorotation import inflow, rotor  # noqa: E402
+from autorotation.backend import CASADI, NUMPY  # noqa: E402
+from autorotation.descent import G0, Design, DescentModel, Scenario  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+DESIGN = Design()
+SCENARIO = Scenario()
+
+
+# --------------------------------------------------------------------------------------------
+# the same expressions, numpy and casadi
+# --------------------------------------------------------------------------------------------
+def analytic_polar(xp):
+    """A smooth full-circle polar written with the namespace ops: identical on both sides."""
+    def polar_fn(alpha, Re):
+        cl = 1.8 * xp.sin(alpha) * xp.cos(alpha) + 0.02 * xp.sqrt(Re) / 1000.0
+        cd = 0.01 + 1.9 * xp.sin(alpha) * xp.sin(alpha) + xp.abs(xp.minimum(alpha, 0.0)) * 0.01
+        return cl, cd
+    return polar_fn
+
+
+def _random_states(n, seed=1):
+    rng = np.random.default_rng(seed)
+    return np.column_stack([rng.uniform(-5, 30, n), rng.uniform(0, 120, n),
+                            np.radians(rng.uniform(-15, 25, n)), rng.uniform(0.9, 1.3, n),
+                            rng.uniform(1.6e-5, 1.8e-5, n)])
+
+
+def _geometry():
+    g = DESIGN.geometry()
+    return g, float(g.nb), float(g.chord_m), np.asarray(g.x_m).ravel(), float(g.dx_m)
+
+
+def test_casadi_rotor_expressions_equal_numpy_ones():
+    g, nb, chord, x, dx = _geometry()
+    sym = casadi.SX.sym("s", 5)
+    T, Q = rotor.thrust_torque(sym[0], sym[1], sym[2], sym[3], sym[4], nb, chord, casadi.DM(x), dx,
+                               analytic_polar(CASADI), xp=CASADI)
+    f = casadi.Function("tq", [sym], [T, Q])
+    for s in _random_states(200):
+        Tn, Qn = rotor.thrust_torque(s[0], s[1], s[2], s[3], s[4], nb, chord, x, dx,
+                                     analytic_polar(NUMPY))
+        Tc, Qc = (float(a) for a in f(s))
+        assert Tc == pytest.approx(Tn, rel=1e-12, abs=1e-9)
+        assert Qc == pytest.approx(Qn, rel=1e-12, abs=1e-9)
+
+
+@pytest.mark.parametrize("smooth_width", [None, 0.05, 0.2])
+def test_casadi_inflow_equals_numpy(smooth_width):
+    V, vh = casadi.SX.sym("V"), casadi.SX.sym("vh")
+    f = casadi.Function("vi", [V, vh], [inflow.induced_velocity(V, vh, CASADI, smooth_width)])
+    Vc = np.linspace(-12, 30, 841)
+    for vh_ in (2.0, 3.46, 6.0):
+        ref = inflow.induced_velocity(Vc, vh_, smooth_width=smooth_width)
+        got = np.array([float(f(v, vh_)) for v in Vc])
+        assert np.allclose(got, ref, rtol=1e-13, atol=1e-13)
+
+
+def test_smooth_inflow_is_c1_and_close_to_the_exact_curve():
+    vh, sw = 3.46, 0.05
+    Vc = np.linspace(-2 * vh, 4 * vh, 600001)
+    exact = inflow.induced_velocity(Vc, vh)
+    smooth = inflow.induced_velocity(Vc, vh, smooth_width=sw)
+    # identical (to the positive-part error, < 1e-4 relative) outside the two blend windows
+    w = sw * vh
+    away = (np.abs(Vc - 2 * vh) > w) & (np.abs(Vc) > w / 2)
+    assert np.max(np.abs(smooth - exact)[away] / exact[away]) < 1e-4
+    # exactly the climb branch for V_c < -w/2
+    assert np.array_equal(smooth[Vc < -w], exact[Vc < -w]) or \
+        np.allclose(smooth[Vc < -w], exact[Vc < -w], rtol=1e-14)
+    # C1: the slope has no jumps (the exact curve's slope jumps at 0 and is unbounded at 2 v_h)
+    slope = np.diff(smooth) / np.diff(Vc)
+    assert np.max(np.abs(np.diff(slope))) < 1e-2
+    assert np.all(np.isfinite(slope))
+    with pytest.raises(ValueError, match="smooth_width"):
+        inflow.induced_velocity(1.0, vh, smooth_width=1.5)
+
+
+def test_casadi_polar_equals_numpy_lookup_at_the_nodes_and_is_close_between():
+    from autorotation.polars import default_polar
+
+    P = default_polar()
+    fn = fl.casadi_polar_fn(P)
+    rng = np.random.default_rng(3)
+    i = rng.integers(0, P.alpha_deg.size, 300)
+    j = rng.integers(0, P.log10_re.size, 300)
+    a = casadi.SX.sym("a", 300)
+    r = casadi.SX.sym("r", 300)
+    f = casadi.Function("p", [a, r], list(fn(a, r)))
+    alpha = np.radians(P.alpha_deg[i])
+    re = 10.0 ** P.log10_re[j]
+    cl, cd = (np.asarray(o).ravel() for o in f(alpha, re))
+    cl_n, cd_n = P.coefficients(alpha, re)
+    assert np.allclose(cl, cl_n, atol=1e-10) and np.allclose(cd, cd_n, atol=1e-10)
+    # between the nodes: cubic B-spline vs bilinear; alpha periodic, Re clipped alike
+    alpha = rng.uniform(-4 * np.pi, 4 * np.pi, 300)
+    re = 10.0 ** rng.uniform(2.0, 8.0, 300)
+    cl, cd = (np.asarray(o).ravel() for o in f(alpha, re))
+    cl_n, cd_n = P.coefficients(alpha, re)
+    assert np.max(np.abs(cl - cl_n)) < 0.1 and np.percentile(np.abs(cl - cl_n), 90) < 0.01
+    assert np.max(np.abs(cd - cd_n)) < 0.05
+
+
+def test_flare_rates_match_the_descent_model():
+    """Symbolic rates (B-spline polar, smoothed inflow, linear atmosphere) vs the numpy model."""
+    dyn = fl.flare_dynamics(DESIGN, SCENARIO, 20.0, 0.05)
+    m = DescentModel(DESIGN.geometry(), SCENARIO)
+    rng = np.random.default_rng(7)
+    vh = 3.46
+    n = 0
+    for _ in range(60):
+        h, v = rng.uniform(0, 20), rng.uniform(0.5, 9.0)
+        if abs(v - 2 * vh) < 0.3 or v < 0.2:  # outside the inflow blend windows
+            continue
+        w, th = rng.uniform(60, 85), math.radians(rng.uniform(-5, 8))
+        xd, a_v, T, Q, _ = dyn.rates([h, v, w, th], 0.0)
+        _, dv, dw = m.rates(h, v, w, th, True)
+        T_n = (-dv + float(m.atmosphere.rho_mu_g(h)[2])) * m.mass_kg \
+            - 0.5 * float(m.atmosphere.rho_mu_g(h)[0]) * m.drag_area_m2 * v * v
+        assert float(T) == pytest.approx(T_n, rel=0.01)       # B-spline vs bilinear polar
+        assert float(Q) / m.rotor.inertia == pytest.approx(dw, abs=0.05 + 0.02 * abs(dw))
+        n += 1
+    assert n > 30
+    assert max(dyn.atmosphere_error()) < 1e-5  # linear rho, mu, g over the last 20 m
+
+
+# --------------------------------------------------------------------------------------------
+# the optimal-control problem
+# --------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def comparison():
+    return fl.compare_flares(DESIGN, SCENARIO)
+
+
+@pytest.fixture(scope="module")
+def g_limited():
+    """A g limit below the kinematic need (0.184 g): the touchdown speed is > 0 and binds."""
+    return fl.solve_optimal_flare(DESIGN, SCENARIO, max_g=0.15, max_touchdown_speed_m_s=None)
+
+
+def test_ocp_solves_at_defaults_and_constraints_hold(comparison):
+    o = comparison.optimal
+    st = o.settings
+    assert o.success and o.converged, o.message
+    assert o.status == "Solve_Succeeded"
+    assert o.peak_g <= st.max_g + 1e-6
+    assert np.max(np.abs(o.theta_dot)) <= math.radians(st.rate_limit_deg_s) + 1e-9
+    assert np.all(np.degrees(o.theta) >= st.theta_min_deg - 1e-6)
+    assert np.all(np.degrees(o.theta) <= st.theta_max_deg + 1e-6)
+    assert np.all(o.v >= -1e-8) and np.all(o.omega >= 0)
+    assert abs(o.h[-1]) < 1e-9 and o.h[0] == pytest.approx(20.0, abs=1e-6)
+    assert o.theta[0] == pytest.approx(DESIGN.theta_rad)
+    assert o.violations["dynamics (collocation defect, scaled)"] < 1e-6
+    # theta is the integral of the piecewise-constant rate
+    th_end = o.theta[0] + np.cumsum(o.theta_dot * np.diff(o.t_elements))
+    assert np.allclose(th_end, o.theta[st.degree::st.degree], atol=1e-9)
+    assert o.touchdown_speed_m_s <= 1.0
+
+
+def test_optimal_beats_step_flare_at_lower_peak_deceleration(comparison):
+    rows = comparison.table()
+    opt, step, none = rows["optimal_flare"], rows["step_flare"], rows["no_flare"]
+    assert opt["touchdown_speed_m_s"] < step["touchdown_speed_m_s"] < none["touchdown_speed_m_s"]
+    assert opt["peak_g"] <= step["peak_g"]
+    rp = rows["optimal_flare_replay"]
+    assert rp["touchdown_speed_m_s"] < step["touchdown_speed_m_s"]
+    assert rp["peak_g"] <= comparison.optimal.settings.max_g * 1.05
+
+
+def test_optimal_also_wins_with_the_g_limit_set_to_the_step_flare_peak(comparison):
+    step_peak = comparison.table()["step_flare"]["peak_g"]
+    o = fl.solve_optimal_flare(DESIGN, SCENARIO, max_g=step_peak, warm_start=comparison.optimal)
+    assert o.success and o.peak_g <= step_peak + 1e-6
+    assert o.touchdown_speed_m_s < comparison.table()["step_flare"]["touchdown_speed_m_s"]
+
+
+def test_replay_through_the_fast_path(comparison, g_limited):
+    o = comparison.optimal
+    rp = comparison.table()["optimal_flare_replay"]
+    # at the defaults the OCP lands at v = 0, where a relative error is undefined: the replay must
+    # land within 5 % of the flare-entry speed (and below the 1 m/s target)
+    assert abs(rp["touchdown_speed_m_s"] - o.touchdown_speed_m_s) <= 0.05 * o.start["v"]
+    assert rp["touchdown_speed_m_s"] <= 1.0
+    # a non-zero prediction (g limit binding): within 5 %, relative
+    assert g_limited.converged and g_limited.touchdown_speed_m_s > 3.0
+    assert "peak deceleration" in g_limited.binding[0]
+    r = fl.flare_metrics(fl.replay_fast(g_limited), g_limited.start["t"])
+    assert r["touchdown_speed_m_s"] == pytest.approx(g_limited.touchdown_speed_m_s, rel=0.05)
+    # and the kinematic bound is respected (and nearly reached)
+    bound = fl.kinematic_touchdown_bound(g_limited.start["v"], 20.0, 0.15)
+    assert bound <= g_limited.touchdown_speed_m_s <= bound * 1.1
+
+
+def test_replay_through_the_fmu_cosimulation(comparison, g_limited):
+    from autorotation import studies
+
+    ok, reason, _ = studies.cosimulation_status()
+    if not ok:
+        pytest.skip(reason)
+    o = comparison.optimal
+    c = fl.replay_cosim(o, rtol=1e-4)
+    v = c.summary["touchdown_speed_m_s"]
+    assert abs(v - o.touchdown_speed_m_s) <= 0.05 * o.start["v"]
+    assert c.table["theta"][-1] == pytest.approx(o.theta[-1], abs=math.radians(0.05))
+    c = fl.replay_cosim(g_limited, rtol=1e-4)
+    assert c.summary["touchdown_speed_m_s"] == pytest.approx(g_limited.touchdown_speed_m_s,
+                                                             rel=0.05)
+
+
+def test_impossible_g_limit_is_reported_not_raised():
+    o = fl.solve_optimal_flare(DESIGN, SCENARIO, max_g=0.1)
+    assert o.converged and not o.success
+    assert "cannot be met" in o.message and "peak deceleration a_v <= 0.1 g" in o.message
+    assert "no schedule lands slower than 5.7" in o.message
+    assert o.binding[0].startswith("peak deceleration")
+    # a solver failure (iteration limit) is reported with IPOPT's status, not raised
+    o = fl.solve_optimal_flare(DESIGN, SCENARIO, max_iter=2)
+    assert not o.success and not o.converged
+    assert o.status == "Maximum_Iterations_Exceeded"
+    assert "no optimal flare: IPOPT returned Maximum_Iterations_Exceeded" in o.message
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(max_g=0.0), "max_g"), (dict(max_g=float("nan")), "max_g"),
+    (dict(rate_limit_deg_s=-1.0), "rate_limit"), (dict(theta_min_deg=5.0, theta_max_deg=1.0), "theta_min"),
+    (dict(theta_max_deg=45.0), "theta_max"), (dict(n_elements=1), "n_elements"),
+    (dict(smooth_width=2.0), "smooth_width"), (dict(theta_min_deg=-1.0), "design pitch"),
+])
+def test_bad_settings_raise_value_error(kw, match):
+    with pytest.raises(ValueError, match=match):
+        fl.solve_optimal_flare(DESIGN, SCENARIO, **kw)
+
+
+# --------------------------------------------------------------------------------------------
+# command line and notebook
+# --------------------------------------------------------------------------------------------
+def _cli(argv):
+    from autorotation.cli import main
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        rc = main(argv)
+    return rc, out.getvalue()
+
+
+def test_cli_json(tmp_path):
+    png = tmp_path / "flare.png"
+    rc, out = _cli(["optimal-flare", "--json", "--plot", str(png)])
+    assert rc == 0
+    d = json.loads(out)
+    for k in ("touchdown_speed_m_s", "peak_g", "flare_duration_s", "replay_touchdown_speed_m_s",
+              "solver_status", "success", "message", "step_flare_touchdown_speed_m_s",
+              "no_flare_touchdown_speed_m_s", "solve_time_s"):
+        assert k in d, k
+    assert d["solver_status"] == "Solve_Succeeded" and d["success"]
+    assert d["touchdown_speed_m_s"] < d["step_flare_touchdown_speed_m_s"]
+    assert d["peak_g"] <= 2.24 + 1e-6
+    assert png.stat().st_size > 10000
+
+
+def test_cli_impossible_limit_exits_1_with_a_report():
+    rc, out = _cli(["optimal-flare", "--json", "--max-g", "0.1", "--no-replay"])
+    assert rc == 1
+    d = json.loads(out)
+    assert d["success"] is False and "peak deceleration" in d["message"]
+
+
+def test_cli_bad_option_is_a_one_line_error(capsys):
+    with pytest.raises(SystemExit) as e:
+        _cli(["optimal-flare", "--rate-limit-deg-s", "-3"])
+    assert e.value.code == 2
+    assert "rate_limit_deg_s" in capsys.readouterr().err
+
+
+def test_notebook_quick(tmp_path):
+    pm = pytest.importorskip("papermill")
+    out_json = tmp_path / "optimal_flare.json"
+    pm.execute_notebook(str(ROOT / "studies" / "optimal_flare.ipynb"), str(tmp_path / "out.ipynb"),
+                        parameters=dict(quick=True, results_json=str(out_json)),
+                        kernel_name="python3", progress_bar=False, cwd=str(tmp_path))
+    r = json.loads(out_json.read_text())["results"]
+    t = r["table"]
+    assert t["optimal_flare"]["touchdown_speed_m_s"] < t["step_flare"]["touchdown_speed_m_s"] \
+        < t["no_flare"]["touchdown_speed_m_s"]
+    assert t["optimal_flare_replay"]["touchdown_speed_m_s"] < t["step_flare"]["touchdown_speed_m_s"]
+    assert len(r["sensitivity_g"]["max_g"]) >= 2 and len(r["sensitivity_rate"]["rate_limit_deg_s"]) >= 2
+
+
+def test_notebook_rejects_bad_parameters(tmp_path):
+    pm = pytest.importorskip("papermill")
+    with pytest.raises(pm.PapermillExecutionError, match="max_g"):
+        pm.execute_notebook(str(ROOT / "studies" / "optimal_flare.ipynb"), str(tmp_path / "o.ipynb"),
+                            parameters=dict(quick=True, max_g=-1.0,
+                                            results_json=str(tmp_path / "r.json")),
+                            kernel_name="python3", progress_bar=False, cwd=str(tmp_path))

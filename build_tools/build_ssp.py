@@ -1,0 +1,177 @@
+#!/usr/bin/env python
+"""Build fmus/descent.ssp: the descent system (atmosphere + rotor + body FMUs) as an SSP 1.0 package.
+
+    python build_tools/build_ssp.py [--fmus fmus] [--out fmus/descent.ssp]
+
+The archive holds ``SystemStructure.ssd`` and the three FMUs under ``resources/``.  The SSD
+declares each component's connectors (types and units from the FMUs' model descriptions), the
+connections of the coupled system and, per component, an inline parameter set with the paper's
+scenario (GA design of table 1 from 3000 m at rest; parameter values from
+:func:`autorotation.master.parameter_values`).  Without our master there is nobody to command the
+deployment or the flare, so the rotor deploys itself at its parameter ``t_deploy`` = 3.09 s and
+theta keeps its start value: the SSP is the no-flare scenario.  Connections::
+
+    body.h -> atmosphere.h           atmosphere.rho -> rotor.rho, body.rho
+    body.v -> rotor.V_c              atmosphere.mu  -> rotor.mu
+    body.weight -> rotor.weight      atmosphere.g   -> body.g
+    rotor.thrust -> body.thrust      rotor.m_recovery -> body.m_recovery
+
+A ``DefaultExperiment`` (0 .. 400 s) and an Open Simulation Platform annotation with a fixed base
+step of 0.05 s (read by libcosim) are included.  Entries are sorted with fixed timestamps, so a
+rebuild from the same FMUs is byte-identical.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import zipfile
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "components"))
+
+from fmpy import read_model_description  # noqa: E402
+
+from autorotation.descent import Design, Scenario  # noqa: E402
+from autorotation.master import COMPONENTS, parameter_values  # noqa: E402
+
+SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
+SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
+SSV_NS = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+OSP_NS = "http://opensimulationplatform.com/SSP/OSPAnnotations"
+CONNECTIONS = [  # (start element, start connector, end element, end connector)
+    ("body", "h", "atmosphere", "h"),
+    ("body", "v", "rotor", "V_c"),
+    ("atmosphere", "rho", "rotor", "rho"),
+    ("atmosphere", "mu", "rotor", "mu"),
+    ("body", "weight", "rotor", "weight"),
+    ("rotor", "thrust", "body", "thrust"),
+    ("atmosphere", "rho", "body", "rho"),
+    ("atmosphere", "g", "body", "g"),
+    ("rotor", "m_recovery", "body", "m_recovery"),
+]
+STOP_TIME = 400.0
+BASE_STEP = 0.05
+ZIP_DATE = (1980, 1, 1, 0, 0, 0)
+TYPE_TAG = {"Real": "Real", "Integer": "Integer", "Enumeration": "Integer", "Boolean": "Boolean",
+            "String": "String"}
+
+
+def _q(ns, tag):
+    return f"{{{ns}}}{tag}"
+
+
+def _value(tag, value):
+    if tag == "Real":
+        return repr(float(value))
+    if tag == "Boolean":
+        return "true" if value else "false"
+    return str(int(value)) if tag == "Integer" else str(value)
+
+
+def _package_modules(fmu: Path) -> set:
+    with zipfile.ZipFile(fmu) as zf:
+        return {n for n in zf.namelist() if n.startswith("resources/autorotation/")}
+
+
+def element_order(fmu_dir: Path) -> list:
+    """Components in instantiation order (libcosim instantiates in element order).
+
+    The three component FMUs share one Python interpreter, hence ``sys.modules``: in a fresh
+    process the first FMU that imports ``autorotation`` provides the package to all three, and
+    each FMU carries only its slave's import closure of the package (build_tools/build_fmus.py).
+    So the FMU whose package copy contains the others' goes first; if none does, the SSP runs
+    only in a host where ``autorotation`` is importable (then it shadows the copies), and we warn.
+    """
+    mods = {c: _package_modules(fmu_dir / f"{c}.fmu") for c in COMPONENTS}
+    order = sorted(COMPONENTS, key=lambda c: (-len(mods[c]), COMPONENTS.index(c)))
+    first = order[0]
+    if not all(mods[c] <= mods[first] for c in COMPONENTS):
+        print("warning: no component FMU carries the others' autorotation modules; descent.ssp "
+              "needs a host that can import autorotation itself", file=sys.stderr)
+    return order
+
+
+def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = Scenario()) -> bytes:
+    for prefix, ns in (("ssd", SSD_NS), ("ssc", SSC_NS), ("ssv", SSV_NS), ("osp", OSP_NS)):
+        ET.register_namespace(prefix, ns)
+    mds = {c: read_model_description(str(fmu_dir / f"{c}.fmu")) for c in COMPONENTS}
+    variables = {c: {v.name: v for v in md.modelVariables} for c, md in mds.items()}
+    params = parameter_values(design, scenario, variables, deploy_by_input=False)
+    used = {}
+    for a, ao, b, bi in CONNECTIONS:
+        used.setdefault(a, set()).add(ao)
+        used.setdefault(b, set()).add(bi)
+
+    root = ET.Element(_q(SSD_NS, "SystemStructureDescription"), version="1.0", name="descent")
+    system = ET.SubElement(root, _q(SSD_NS, "System"), name="descent",
+                           description="axial autorotative descent: atmosphere, rotor, body "
+                                       "(paper scenario, GA design, no flare)")
+    elements = ET.SubElement(system, _q(SSD_NS, "Elements"))
+    for c in element_order(fmu_dir):
+        comp = ET.SubElement(elements, _q(SSD_NS, "Component"), name=c,
+                             type="application/x-fmu-sharedlibrary", source=f"resources/{c}.fmu")
+        conns = ET.SubElement(comp, _q(SSD_NS, "Connectors"))
+        for v in mds[c].modelVariables:  # model-description order, only the connected ones
+            if v.name not in used.get(c, ()) or v.causality not in ("input", "output"):
+                continue
+            con = ET.SubElement(conns, _q(SSD_NS, "Connector"), name=v.name, kind=v.causality)
+            attrs = {"unit": v.unit} if v.type == "Real" and getattr(v, "unit", None) else {}
+            ET.SubElement(con, _q(SSC_NS, TYPE_TAG[v.type]), attrs)
+        if params[c]:
+            pbs = ET.SubElement(comp, _q(SSD_NS, "ParameterBindings"))
+            pb = ET.SubElement(pbs, _q(SSD_NS, "ParameterBinding"))
+            pvs = ET.SubElement(pb, _q(SSD_NS, "ParameterValues"))
+            ps = ET.SubElement(pvs, _q(SSV_NS, "ParameterSet"), version="1.0", name=f"{c}_parameters")
+            plist = ET.SubElement(ps, _q(SSV_NS, "Parameters"))
+            for name, value in params[c].items():
+                tag = TYPE_TAG[variables[c][name].type]
+                p = ET.SubElement(plist, _q(SSV_NS, "Parameter"), name=name)
+                ET.SubElement(p, _q(SSV_NS, tag), value=_value(tag, value))
+    connections = ET.SubElement(system, _q(SSD_NS, "Connections"))
+    for a, ao, b, bi in CONNECTIONS:
+        for comp, name in ((a, ao), (b, bi)):
+            if name not in variables[comp]:
+                raise SystemExit(f"{comp}.fmu has no variable {name!r}")
+        ET.SubElement(connections, _q(SSD_NS, "Connection"), startElement=a, startConnector=ao,
+                      endElement=b, endConnector=bi)
+    annotations = ET.SubElement(system, _q(SSD_NS, "Annotations"))
+    ann = ET.SubElement(annotations, _q(SSC_NS, "Annotation"), type="com.opensimulationplatform")
+    alg = ET.SubElement(ann, _q(OSP_NS, "Algorithm"))
+    ET.SubElement(alg, _q(OSP_NS, "FixedStepAlgorithm"), baseStepSize=f"{BASE_STEP:g}")
+    ET.SubElement(root, _q(SSD_NS, "DefaultExperiment"), startTime="0", stopTime=f"{STOP_TIME:g}")
+    ET.indent(root, space="  ")
+    return ET.tostring(root, encoding="UTF-8", xml_declaration=True) + b"\n"
+
+
+def build_ssp(fmu_dir: Path = ROOT / "fmus", out: Path | None = None) -> Path:
+    fmu_dir = Path(fmu_dir)
+    out = Path(out) if out is not None else fmu_dir / "descent.ssp"
+    entries = {"SystemStructure.ssd": build_ssd(fmu_dir)}
+    for c in COMPONENTS:
+        entries[f"resources/{c}.fmu"] = (fmu_dir / f"{c}.fmu").read_bytes()
+    tmp = out.with_name(out.name + ".tmp")
+    with zipfile.ZipFile(tmp, "w") as zf:
+        for name in sorted(entries):
+            info = zipfile.ZipInfo(name, date_time=ZIP_DATE)
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.create_system = 3
+            info.external_attr = 0o100644 << 16
+            zf.writestr(info, entries[name], compresslevel=9)
+    tmp.replace(out)
+    return out
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--fmus", type=Path, default=ROOT / "fmus", help="directory of the component FMUs")
+    p.add_argument("--out", type=Path, default=None, help="output .ssp (default FMUS/descent.ssp)")
+    a = p.parse_args(argv)
+    path = build_ssp(a.fmus, a.out)
+    print(f"built {path} ({path.stat().st_size / 1e6:.2f} MB)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -177,7 +177,7 @@ def test_ga_optimum_no_worse_than_paper_design(ga):
     assert r["vs_paper"]["ours_no_worse_than_paper_design_in_model"]
     assert best["touchdown_speed_m_s"] <= r["paper_design"]["model_touchdown_speed_m_s"]
     assert abs(r["paper_design"]["model_touchdown_speed_m_s"] - 8.24) < 0.5
-    assert r["optimum_descent"]["batch_vs_descent_rel_diff"] < 1e-3
+    assert r["optimum_descent"]["batch_vs_descent_rel_diff"] < 5e-3  # batch at ga_rtol 1e-4
     assert len(g["generations"]) == 6
     bests = [x["best_f"] for x in g["generations"]]
     assert bests == sorted(bests, reverse=True)

@@ -228,3 +228,134 @@ def test_fmpy_simulate_ssp(libcosim_run):
     landed = np.flatnonzero(h <= 0.0)
     assert len(landed), "no touchdown within 240 s"
     assert result["time"][landed[0]] == pytest.approx(libcosim_run["touchdown_time_s"], abs=2 * H)
+
+
+# --- (c) a non-Python host ---------------------------------------------------------------------------
+C_HOST = r"""/* Minimal non-Python FMI 2.0 co-simulation host: load rotor.fmu's binary, spin the rotor up. */
+#include <dlfcn.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+typedef void *fmi2Component;
+typedef unsigned int fmi2ValueReference;
+typedef int fmi2Status;
+typedef struct {
+    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
+    void *(*allocateMemory)(size_t, size_t);
+    void (*freeMemory)(void *);
+    void (*stepFinished)(void *, fmi2Status);
+    void *componentEnvironment;
+} fmi2CallbackFunctions;
+
+static void logger(void *env, const char *name, fmi2Status st, const char *cat, const char *msg, ...) {
+    va_list ap; va_start(ap, msg);
+    fprintf(stderr, "[%s %d %s] ", name, st, cat ? cat : "");
+    vfprintf(stderr, msg, ap); fprintf(stderr, "\n"); va_end(ap);
+}
+
+#define SYM(R, n, A) typedef R (*n##_t) A; n##_t n = (n##_t)dlsym(lib, #n); if (!n) { fprintf(stderr, "missing %s\n", #n); return 2; }
+
+int main(int argc, char **argv) {
+    /* argv: so path, guid, resource URI, vr(V_c rho mu theta weight) vr(deployed) vr(omega thrust) */
+    if (argc < 12) { fprintf(stderr, "usage\n"); return 2; }
+    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!lib) { fprintf(stderr, "dlopen: %s\n", dlerror()); return 3; }
+    SYM(fmi2Component, fmi2Instantiate, (const char *, int, const char *, const char *, const fmi2CallbackFunctions *, int, int))
+    SYM(fmi2Status, fmi2SetupExperiment, (fmi2Component, int, double, double, int, double))
+    SYM(fmi2Status, fmi2EnterInitializationMode, (fmi2Component))
+    SYM(fmi2Status, fmi2ExitInitializationMode, (fmi2Component))
+    SYM(fmi2Status, fmi2SetReal, (fmi2Component, const fmi2ValueReference *, size_t, const double *))
+    SYM(fmi2Status, fmi2GetReal, (fmi2Component, const fmi2ValueReference *, size_t, double *))
+    SYM(fmi2Status, fmi2SetBoolean, (fmi2Component, const fmi2ValueReference *, size_t, const int *))
+    SYM(fmi2Status, fmi2DoStep, (fmi2Component, double, double, int))
+    SYM(fmi2Status, fmi2Terminate, (fmi2Component))
+    SYM(void, fmi2FreeInstance, (fmi2Component))
+    fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    fmi2Component c = fmi2Instantiate("rotor_c_host", 1, argv[2], argv[3], &cb, 0, 1);
+    if (!c) { fprintf(stderr, "instantiate failed\n"); return 4; }
+    fmi2ValueReference in[5], dep, out[2];
+    for (int i = 0; i < 5; i++) in[i] = (fmi2ValueReference)atoi(argv[4 + i]);
+    dep = (fmi2ValueReference)atoi(argv[9]);
+    out[0] = (fmi2ValueReference)atoi(argv[10]); out[1] = (fmi2ValueReference)atoi(argv[11]);
+    if (fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) > 1 || fmi2EnterInitializationMode(c) > 1 ||
+        fmi2ExitInitializationMode(c) > 1) { fprintf(stderr, "init failed\n"); return 5; }
+    double u[5] = {30.0, 0.92, 1.6355e-05, -0.04908389455383653, 359.56};
+    int on = 1;
+    fmi2SetReal(c, in, 5, u);
+    fmi2SetBoolean(c, &dep, 1, &on);
+    double t = 0.0, y[2];
+    for (int k = 0; k < 20; k++, t += 0.1)
+        if (fmi2DoStep(c, t, 0.1, 1) > 1) { fprintf(stderr, "doStep failed at %g\n", t); return 6; }
+    fmi2GetReal(c, out, 2, y);
+    printf("%.17g %.17g\n", y[0], y[1]); fflush(stdout);
+    fmi2Terminate(c);
+    fmi2FreeInstance(c);
+    fprintf(stderr, "freed\n");
+    /* _exit: skip the FMU library's static destructors, whose Py_FinalizeEx (pythonfmu 0.7.0)
+       can crash at process exit after numpy/scipy were imported (docs/fmi.md) */
+    _exit(0);
+}
+"""
+
+
+def test_rotor_fmu_in_a_non_python_host_with_libpython_preloaded(tmp_path):
+    """A minimal C host (dlopen + the FMI 2.0 C API, no Python of its own) runs rotor.fmu when
+    libpython3.11 is preloaded and PYTHONPATH finds numpy and scipy; it spins the rotor up exactly
+    like fmpy does in this process (docs/fmi.md)."""
+    import shutil
+    import sysconfig
+    import zipfile
+
+    from fmpy import read_model_description
+
+    from autorotation.master import Component, _LogSink
+
+    cc = shutil.which("gcc") or shutil.which("cc")
+    libdir, soname = sysconfig.get_config_var("LIBDIR"), sysconfig.get_config_var("LDLIBRARY")
+    libpython = Path(libdir or "") / (soname or "")
+    if cc is None or not libpython.is_file() or not soname.endswith(".so"):
+        pytest.skip(f"needs a C compiler and a shared libpython (found {cc}, {libpython})")
+    (tmp_path / "host.c").write_text(C_HOST)
+    exe = tmp_path / "host"
+    subprocess.run([cc, "-O1", "-o", str(exe), str(tmp_path / "host.c"), "-ldl"], check=True)
+    fmu = FMUS / "rotor.fmu"
+    unzip = tmp_path / "rotor"
+    with zipfile.ZipFile(fmu) as zf:
+        zf.extractall(unzip)
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    so = unzip / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
+    if not so.is_file():
+        pytest.skip("rotor.fmu has no linux64 binary")
+    site = [p for p in sys.path if p.endswith("site-packages")]
+    env = {"PATH": "/usr/bin:/bin", "LD_PRELOAD": str(libpython), "PYTHONPATH": ":".join(site),
+           "PYTHONHOME": sys.base_prefix}
+    args = [str(exe), str(so), md.guid, (unzip / "resources").as_uri(),
+            *[str(vr[n]) for n in ("V_c", "rho", "mu", "theta", "weight", "deployed", "omega",
+                                   "thrust")]]
+    r = subprocess.run(args, capture_output=True, text=True, env=env, timeout=300)
+    assert r.returncode == 0, (r.returncode, r.stderr[-2000:])
+    omega, thrust = map(float, r.stdout.split())
+    # the same in this process through fmpy
+    c = Component("rotor", fmu, _LogSink(), lambda: 0.0)
+    try:
+        c.initialize()
+        for n, v in zip(("V_c", "rho", "mu", "theta", "weight"),
+                        (30.0, 0.92, 1.6355e-05, -0.04908389455383653, 359.56)):
+            c.set(n, v)
+        c.set("deployed", True)
+        t = 0.0
+        for _ in range(20):
+            c.do_step(t, 0.1)
+            t += 0.1
+        assert omega == pytest.approx(c.get("omega"), rel=1e-12) and omega > 1.0
+        assert thrust == pytest.approx(c.get("thrust"), rel=1e-12)
+    finally:
+        c.free()
+    # without libpython preloaded the FMU binary does not even load
+    env.pop("LD_PRELOAD")
+    r = subprocess.run(args, capture_output=True, text=True, env=env, timeout=60)
+    assert r.returncode != 0 and "undefined symbol" in r.stderr

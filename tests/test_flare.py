@@ -138,6 +138,20 @@ def test_flare_rates_match_the_descent_model():
     assert max(dyn.atmosphere_error()) < 1e-5  # linear rho, mu, g over the last 20 m
 
 
+def test_momentum_inflow_residual_vanishes_at_the_numpy_fixed_point():
+    """Momentum inflow: v_i is an NLP variable with the fixed-point residual as a constraint; at
+    the numpy solver's v_i the symbolic residual is ~0 (B-spline polar, smoothing apart)."""
+    sc = Scenario(inflow="momentum")
+    dyn = fl.flare_dynamics(DESIGN, sc, 20.0, 0.1)
+    m = DescentModel(DESIGN.geometry(), sc)
+    for h, v, w, th_deg in ((15.0, 8.5, 79.0, -2.8), (8.0, 5.0, 75.0, 2.0), (3.0, 2.0, 70.0, 3.5)):
+        rho, mu, g = (float(a) for a in m.atmosphere.rho_mu_g(h))
+        vi = float(m.rotor.induced_velocity(v, w, math.radians(th_deg), rho, mu, m.mass_kg * g))
+        out = dyn.rates([h, v, w, math.radians(th_deg)], 0.0, vi)
+        assert abs(float(out[5])) < 0.02 * max(vi, 1.0)
+        assert float(out[4]) == vi
+
+
 # --------------------------------------------------------------------------------------------
 # the optimal-control problem
 # --------------------------------------------------------------------------------------------

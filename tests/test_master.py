@@ -263,3 +263,34 @@ def test_descent_fmu_default_experiment_matches_the_master_within_1_percent(adap
     assert np.all(np.diff(out["h"]) <= 0)
     summary = [m for m in log if "touchdown at t =" in m]
     assert len(summary) == 1 and f"{last['touchdown_speed']:.4f}" in summary[0]
+
+
+@pytest.mark.skipif(not DESCENT.is_file(), reason="fmus/descent.fmu not built")
+def test_descent_fmu_state_get_set_and_serialize_replay_the_internal_master():
+    from autorotation.master import Component, _LogSink
+
+    c = Component("descent", DESCENT, _LogSink(), lambda: 0.0)
+    names = ("h", "v", "omega", "thrust", "n_steps_accepted")
+
+    def run(t0, t1):
+        t = t0
+        while t < t1 - 1e-9:
+            c.do_step(t, 0.5)
+            t += 0.5
+        return [c.get(n) for n in names]
+
+    try:
+        c.initialize(0.0, 400.0)
+        run(0.0, 60.0)
+        s = c.get_state()
+        data = c.serialize_state(s)
+        first = run(60.0, 90.0)
+        c.set_state(s)
+        assert run(60.0, 90.0) == first
+        s2 = c.deserialize_state(data)
+        c.set_state(s2)
+        assert run(60.0, 90.0) == first
+        c.free_state(s)
+        c.free_state(s2)
+    finally:
+        c.free()

@@ -336,6 +336,20 @@ class Component:
     def free_state(self, s):
         self._freeState(self.c, ctypes.byref(s))
 
+    def serialize_state(self, s) -> bytes:
+        try:
+            return self.fmu.serializeFMUstate(s)
+        except Exception as e:
+            raise CosimError(self.name, self._clock(), "fmi2SerializeFMUstate", 3,
+                             self._sink.last_for(self.instance_name, 1) or str(e)) from None
+
+    def deserialize_state(self, data: bytes):
+        try:
+            return self.fmu.deSerializeFMUstate(data)
+        except Exception as e:
+            raise CosimError(self.name, self._clock(), "fmi2DeSerializeFMUstate", 3,
+                             self._sink.last_for(self.instance_name, 1) or str(e)) from None
+
     # --- lifecycle -------------------------------------------------------------------------
     def initialize(self, start_time=0.0, stop_time=None):
         f = self.fmu
@@ -662,6 +676,54 @@ class CoSimulation:
     def _free(self, snap):
         for c, s in zip(self.comp.values(), snap.states):
             c.free_state(s)
+
+    # --- the whole master's state (descent.fmu's fmi2Get/SetFMUstate) ---------------------------
+    _SCALARS = ("t", "theta", "deployed", "flare_t", "landed", "touchdown", "n_accepted",
+                "n_rejected", "n_coupled", "_H", "_err_prev", "_just_rejected")
+
+    def save_state(self) -> dict:
+        """Everything :meth:`advance_to` depends on: the three FMU states, the coupling cache,
+        the clock, events, step control and the length of the result table."""
+        st = {k: getattr(self, k, None) for k in self._SCALARS}
+        st.update(fmu_states=self._snapshot(), n_rows=len(self.rows))
+        return st
+
+    def restore_state(self, st: dict):
+        self._restore(st["fmu_states"])
+        for k in self._SCALARS:
+            setattr(self, k, st[k])
+        del self.rows[st["n_rows"]:]
+        self.rows.extend(st.get("rows_tail", ()))
+
+    def free_saved_state(self, st: dict):
+        if st.get("fmu_states") is not None and self.comp:
+            self._free(st["fmu_states"])
+            st["fmu_states"] = None
+
+    def serialize_saved_state(self, st: dict) -> dict:
+        """A JSON-able form of :meth:`save_state` (FMU states via fmi2SerializeFMUstate, base64)."""
+        import base64
+
+        out = {k: st[k] for k in self._SCALARS}
+        out["touchdown"] = list(st["touchdown"]) if st["touchdown"] is not None else None
+        snap = st["fmu_states"]
+        out["fmu_states"] = [base64.b64encode(c.serialize_state(x)).decode("ascii")
+                             for c, x in zip(self.comp.values(), snap.states)]
+        out["cache"] = dict(snap.cache)
+        out["rows"] = [list(r) for r in self.rows[:st["n_rows"]]]
+        return out
+
+    def deserialize_saved_state(self, data: dict) -> dict:
+        import base64
+
+        states = tuple(c.deserialize_state(base64.b64decode(x))
+                       for c, x in zip(self.comp.values(), data["fmu_states"]))
+        st = {k: data[k] for k in self._SCALARS}
+        st["touchdown"] = tuple(data["touchdown"]) if data["touchdown"] is not None else None
+        st["fmu_states"] = _Snapshot(states, dict(data["cache"]))
+        st["n_rows"] = 0
+        st["rows_tail"] = [tuple(r) for r in data["rows"]]
+        return st
 
     # --- recording ------------------------------------------------------------------------------
     def _record(self):

@@ -32,6 +32,20 @@ OUTPUTS = ("h", "v", "a_v", "omega", "thrust", "torque", "CdR", "lambda_axial",
            "touchdown_speed", "touchdown_time")
 
 
+class _SavedMaster:
+    """An internal master state held by an FMU state of descent.fmu; frees the nested FMU states
+    when the FMU state is freed (garbage-collected)."""
+
+    def __init__(self, master, state):
+        self.master, self.state = master, state
+
+    def __del__(self):
+        try:
+            self.master.free_saved_state(self.state)
+        except Exception:
+            pass
+
+
 class DescentCosim(Fmi2Slave):
     """Axial autorotative descent (atmosphere + rotor + body FMUs under an adaptive master)."""
 
@@ -148,6 +162,33 @@ class DescentCosim(Fmi2Slave):
             msg = (f"descent.fmu: no touchdown by t = {m.t:.3f} s, h = {m.cache['h']:.3f} m, "
                    f"v = {m.cache['v']:.4f} m/s")
         self.log(msg, Fmi2Status.ok)
+
+    # --- FMU state: the registered variables plus the whole internal master --------------------
+    def _get_fmu_state(self):
+        state = super()._get_fmu_state()
+        if self._master is not None:
+            state["_master_state"] = _SavedMaster(self._master, self._master.save_state())
+        state["_summary_logged"] = self._summary_logged
+        return state
+
+    def _set_fmu_state(self, state):
+        state = dict(state)
+        saved = state.pop("_master_state", None)
+        super()._set_fmu_state(state)
+        if saved is not None and self._master is not None:
+            if isinstance(saved, dict):  # de-serialized: nested FMU states made for this restore
+                saved = _SavedMaster(self._master, self._master.deserialize_saved_state(saved))
+            self._master.restore_state(saved.state)
+
+    @staticmethod
+    def _fmu_state_to_bytes(state):
+        import json
+
+        state = dict(state)
+        saved = state.pop("_master_state", None)
+        if saved is not None:
+            state["_master_state"] = saved.master.serialize_saved_state(saved.state)
+        return json.dumps(state).encode("utf-8")
 
     def do_step(self, current_time, step_size):
         m = self._master

@@ -7,9 +7,10 @@ For each scenario (default: both; "flare" is the paper's section 3.4.1 case, the
 20 m) it runs, in ONE process and one go, the fast path at tight tolerance (simulate_descent,
 rtol 1e-8, the reference), the master with a fixed communication step H in
 {0.4, 0.2, 0.1, 0.05, 0.02, 0.01} s (Gauss-Seidel) and adaptive with rtol in {1e-3, 1e-4, 1e-5}
-for both couplings (gs: Gauss-Seidel, the default; pc: predictor-corrector), and prints a
-markdown table: communication steps (accepted; for the adaptive master also every coupled trial
-step and the rejections), wall time (each run includes loading and instantiating the three FMUs)
+for both couplings (gs: Gauss-Seidel, the default; pc: predictor-corrector, also at 3e-6), and
+prints a markdown table: communication steps (accepted; for the adaptive master also every
+Gauss-Seidel pass, trials and predictors included, and the rejections), wall time (each run
+includes loading and instantiating the three FMUs)
 and the touchdown speed and time errors against the reference.  Then the ratios of the default
 adaptive run (rtol = DEFAULT_RTOL) against fixed 0.01 s.  Wall times depend on the machine and on
 its load: compare the ratios, measured in the same run.
@@ -50,7 +51,7 @@ def bench(name, scenario, design=Design()):
     for H in FIXED:
         rows.append(("fixed", H, run_case(design, scenario, fixed_step=H)))
     for coupling in ("gs", "pc"):
-        for r in RTOLS:
+        for r in RTOLS + ((3e-6,) if coupling == "pc" else ()):
             rows.append((f"adaptive-{coupling}", r, run_case(design, scenario, rtol=r,
                                                              coupling=coupling)))
     return dict(scenario=name, reference=dict(touchdown_speed_m_s=ref["touchdown_speed_m_s"],
@@ -67,7 +68,7 @@ def table(result):
     out = [f"### {result['scenario']}: reference (fast path, rtol 1e-8) touchdown "
            f"{ref['touchdown_speed_m_s']:.5f} m/s at {ref['touchdown_time_s']:.4f} s",
            "",
-           "| master | communication steps | coupled steps (trials incl.) | rejected | wall [s] "
+           "| master | communication steps | FMU passes (trials incl.) | rejected | wall [s] "
            "| touchdown speed [m/s] | speed error | time error |",
            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for mode, par, s in result["rows"]:
@@ -99,7 +100,7 @@ def ratios(result):
         f"{f['wall_time_s'] / a['wall_time_s']:.1f}x faster",
         f"- communication steps {a['n_steps_accepted']} vs {f['n_steps_accepted']}: "
         f"{f['n_steps_accepted'] / a['n_steps_accepted']:.1f}x fewer "
-        f"({f['n_fmu_steps'] / a['n_fmu_steps']:.1f}x fewer coupled FMU steps counting every trial)",
+        f"({f['n_fmu_steps'] / a['n_fmu_steps']:.1f}x fewer FMU passes counting every trial)",
         f"- touchdown-speed error {100 * ea:.4f} % vs {100 * ef:.4f} % "
         f"({'equal or better' if ea <= ef else 'worse'}); touchdown-time error "
         f"{100 * err(a, ref, 'touchdown_time_s'):.4f} % vs {100 * err(f, ref, 'touchdown_time_s'):.4f} %",
@@ -135,7 +136,8 @@ def main(argv=None):
     p.add_argument("--json", metavar="FILE", help="also write the raw results as JSON")
     a = p.parse_args(argv)
     names = list(SCENARIOS) if a.scenario == "both" else [a.scenario]
-    print(f"machine: {os.cpu_count()} CPUs, Python {sys.version.split()[0]}; GA design (paper table 1)")
+    print(f"machine: {os.cpu_count()} CPUs, Python {sys.version.split()[0]}, load average "
+          f"{os.getloadavg()[0]:.2f} at start; GA design (paper table 1)")
     results = []
     for name in names:
         t0 = time.perf_counter()
@@ -145,7 +147,8 @@ def main(argv=None):
         print(table(r))
         print()
         print(ratios(r))
-        print(f"(scenario benchmark took {time.perf_counter() - t0:.1f} s)")
+        print(f"(scenario benchmark took {time.perf_counter() - t0:.1f} s; load average now "
+              f"{os.getloadavg()[0]:.2f})")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(results, f, indent=1, default=float)

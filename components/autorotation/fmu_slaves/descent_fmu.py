@@ -71,7 +71,7 @@ class DescentCosim(Fmi2Slave):
         # outputs
         self.h = self.h0
         self.v = 0.0
-        self.a_v = 0.0
+        self.a_v = -9.81  # free fall at release (exact value after initialisation)
         self.omega = 0.0
         self.thrust = 0.0
         self.torque = 0.0
@@ -110,9 +110,10 @@ class DescentCosim(Fmi2Slave):
         D = Fmi2Variability.discrete
         self.register_variable(Boolean("touched_down", causality=O, variability=D,
                                        description="true once h = 0 was reached [1]"))
-        for name in ("n_steps_accepted", "n_steps_rejected"):
+        for name, what in (("n_steps_accepted", "accepted"), ("n_steps_rejected", "rejected")):
             self.register_variable(Integer(name, causality=O, variability=D,
-                                           description="internal master's communication steps [1]"))
+                                           description=f"internal master's {what} communication "
+                                                       "steps so far [1]"))
 
     # ------------------------------------------------------------------------------------------
     def _fmu_dir(self):

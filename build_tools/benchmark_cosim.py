@@ -124,7 +124,7 @@ def ratios(result):
                      f"0.01 s: {m.split('-')[1]}, rtol {p:g}: {s['n_steps_accepted']} steps "
                      f"({f['n_steps_accepted'] / s['n_steps_accepted']:.1f}x fewer), error "
                      f"{100 * err(s, ref, 'touchdown_speed_m_s'):.5f} % vs {100 * ef:.5f} %, "
-                     f"{s['wall_time_s']:.2f} s wall ({f['wall_time_s'] / s['wall_time_s']:.1f}x faster)")
+                     f"{s['wall_time_s']:.2f} s wall ({s['wall_time_s'] / f['wall_time_s']:.2f}x fixed 0.01 s's)")
     else:
         lines.append("- no adaptive run in the table is as accurate in touchdown speed as fixed 0.01 s")
     return "\n".join(lines)

@@ -126,15 +126,21 @@ class DescentCosim(Fmi2Slave):
         from autorotation.descent import Design, Scenario
         from autorotation.master import CoSimulation, StepControl
 
-        design = Design(nb=int(self.nb), radius_m=float(self.radius), chord_m=float(self.chord),
-                        theta_rad=float(self.theta))
-        flare = float(self.flare_height) if self.flare_height > 0 else None
-        scenario = Scenario(h0_m=float(self.h0), t_deploy_s=float(self.t_deploy),
-                            flare_height_m=flare, flare_theta_rad=float(self.flare_theta))
-        self._master = CoSimulation(design, scenario, fmu_dir=self._fmu_dir())
-        control = StepControl(rtol=float(self.rtol))
-        self._master.setup(internal_step=control.h_max)  # as CoSimulation.run(internal_step="auto")
-        self._master.configure(control)
+        try:
+            design = Design(nb=int(self.nb), radius_m=float(self.radius),
+                            chord_m=float(self.chord), theta_rad=float(self.theta))
+            design.geometry()  # validates
+            flare = float(self.flare_height) if self.flare_height > 0 else None
+            scenario = Scenario(h0_m=float(self.h0), t_deploy_s=float(self.t_deploy),
+                                flare_height_m=flare, flare_theta_rad=float(self.flare_theta))
+            control = StepControl(rtol=float(self.rtol)).validate()
+            self._master = CoSimulation(design, scenario, fmu_dir=self._fmu_dir())
+            # internal steps as CoSimulation.run(internal_step="auto")
+            self._master.setup(internal_step=control.h_max)
+            self._master.configure(control)
+        except Exception as e:  # pythonfmu turns the exception into fmi2Fatal: say why first
+            self.log(f"descent.fmu: invalid setup: {e}", Fmi2Status.error)
+            raise
         self._publish()
 
     def _publish(self):

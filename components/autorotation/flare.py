@@ -24,8 +24,10 @@ plus one approximation: rho, mu and g vary linearly in h between their values at
 at the flare height (the thesis atmosphere is linear between 5 m samples anyway: 5e-7 relative).
 Transcription: direct collocation, Radau IIA of degree 3 on uniform elements of the free final
 time, control piecewise constant (so theta is piecewise linear, exactly), path constraints at
-every collocation point (:func:`solve_optimal_flare`).  The optimal pitch is replayed through the
-numpy simulation (:func:`replay_fast`) as a function of height.
+every collocation point, written as one cached casadi ``nlpsol`` whose limits are bounds
+(:class:`FlareNLP`, :func:`solve_optimal_flare`).  The optimal pitch is replayed against the time
+since the flare start through the numpy simulation (:func:`replay_fast`) and through the FMU
+co-simulation (:func:`replay_cosim`).
 """
 from __future__ import annotations
 
@@ -141,7 +143,7 @@ class FlareDynamics:
     """
 
     def __init__(self, design: Design, scenario: Scenario, h_top: float,
-                 smooth_width: float = 0.2, polar=None):
+                 smooth_width: float = 0.1, polar=None):
         import casadi as ca
 
         self.design, self.scenario = design, scenario

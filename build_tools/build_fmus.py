@@ -11,9 +11,10 @@ FMUs in ``--out`` whose bytes differ from a fresh build (stale or missing).
 
 Each FMU is built by pythonfmu 0.7.0's ``FmuBuilder`` with FMU-state handling and serialisation on
 (``--handle-state --serialize-state``), with the core package ``components/autorotation`` as a project
-file, restricted to what the slave needs: the modules in the import closure of the slave script, the
+file, restricted to what the slaves need: the modules in the import closure of all slave scripts, the
 ``__init__.py`` and every data file, never ``__pycache__``, ``*.pyc`` or ``fmu_slaves/``.  (So an edit of a
-module the slave does not import, e.g. studies.py, does not make its FMU stale.)  The slave script
+module no slave imports, e.g. studies.py, does not make the FMUs stale; every FMU carries the same
+modules because FMUs loaded into one Python process share one ``autorotation`` package.)  The slave script
 becomes the top-level module of the FMU's resources and imports ``autorotation`` from there (a Python
 host that already imported ``autorotation`` shares its module).  The archive is then post-processed:
 
@@ -104,10 +105,16 @@ def _imports(path: Path, module: str) -> set[str]:
 
 
 def _package_files(slave_script: Path) -> list[Path]:
-    """Files of the core package that the slave needs (see the module docstring): the modules in the
-    import closure of the slave script (imports anywhere in a module count, also inside functions),
-    the package's ``__init__.py`` files, and every non-Python file (the data tables)."""
-    needed, todo = set(), [(slave_script, slave_script.stem)]
+    """Files of the core package that the FMUs need (see the module docstring): the modules in the
+    import closure of EVERY slave script (imports anywhere in a module count, also inside functions),
+    the package's ``__init__.py`` files, and every non-Python file (the data tables).
+
+    Every FMU carries the same union, not just its own closure: a Python process shares one
+    ``autorotation`` package between all FMUs it loads, taken from whichever FMU imported it first,
+    so that FMU must hold what the others import (found: loading atmosphere.fmu first made rotor.fmu
+    fail with "No module named autorotation.inflow")."""
+    scripts = sorted(SLAVES.glob("*_fmu.py"))
+    needed, todo = set(), [(s, s.stem) for s in sorted(set(scripts) | {slave_script})]
     while todo:
         path, module = todo.pop()
         for name in sorted(_imports(path, module)):

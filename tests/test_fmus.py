@@ -8,6 +8,7 @@ that the core inside the FMUs' resources is the same).
 from __future__ import annotations
 
 import gc
+import os
 import math
 import shutil
 import subprocess
@@ -386,9 +387,31 @@ def test_rebuild_is_byte_identical(tmp_path):
         assert not any("__pycache__" in n or n.endswith(".pyc") for n in names)
         assert {i.date_time for i in infos} == {(1980, 1, 1, 0, 0, 0)}
         assert f"resources/{name}_fmu.py" in names  # the slave, at the top of the resources
-        # the core's modules that the slave imports and the data tables, nothing else
+        # the core's modules that the slaves import (the same union in every FMU, see
+        # build_fmus._package_files) and the data tables, nothing else
         assert "resources/autorotation/atmosphere.py" in names
         assert "resources/autorotation/data/thesis_tables/atmosphere.csv" in names
-        assert ("resources/autorotation/rotor.py" in names) == (name == "rotor")
+        assert "resources/autorotation/rotor.py" in names and "resources/autorotation/body.py" in names
         assert not any(n.startswith(("resources/autorotation/fmu_slaves",
                                      "resources/autorotation/studies")) for n in names)
+
+
+def test_any_loading_order_works_in_a_fresh_process():
+    """FMUs loaded into one Python process share one ``autorotation`` package, taken from the FMU
+    that imported it first: atmosphere.fmu first must not starve rotor.fmu and body.fmu."""
+    code = r'''
+import sys
+from fmpy import simulate_fmu
+assert "autorotation" not in sys.modules
+for name in ("atmosphere", "body", "rotor"):
+    r = simulate_fmu(f"fmus/{name}.fmu", stop_time=1.0, output_interval=0.5,
+                     start_values={"deployed": True} if name == "rotor" else {})
+    print(name, len(r), sys.modules["autorotation"].__file__, flush=True)
+import os
+os._exit(0)  # skip interpreter finalisation: pythonfmu 0.7.0 can crash there (docs/fmi.md)
+'''
+    root = Path(__file__).resolve().parents[1]
+    proc = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True,
+                          env={**os.environ, "PYTHONPATH": ""}, timeout=120)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "rotor" in proc.stdout and "body" in proc.stdout

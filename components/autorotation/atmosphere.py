@@ -104,6 +104,8 @@ class Atmosphere:
         self._rows = self._table.tolist()
 
     def _lookup(self, h_m, check: bool = True):
+        if type(h_m) is float and (not check or self.h_min_m <= h_m <= self.h_max_m):
+            return self._lookup_scalar(h_m)  # one height (FMU, scalar ODE): plain floats
         h = np.asarray(h_m, dtype=float)
         if check:
             if not np.all(np.isfinite(h)):
@@ -133,9 +135,6 @@ class Atmosphere:
 
     def rho_mu_g(self, h_m, check: bool = True):
         """(rho kg/m^3, mu Pa s, g m/s^2) at h: what the rotor and the body need, in one lookup."""
-        if not check and type(h_m) is float:  # hot path of the scalar simulation
-            rho, T = self._lookup_scalar(h_m)
-            return rho, sutherland_viscosity(T), gravity(h_m)
         rho, T = self._lookup(h_m, check)
         return rho, sutherland_viscosity(T), gravity(h_m)
 

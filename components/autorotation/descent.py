@@ -174,7 +174,9 @@ def summarise(table: dict, mass_kg: float, t_deploy: float, flare_t: float | Non
     """Summary figures of a descent table (the fields of ``--json``)."""
     t, dep = table["t"], table["deployed"] > 0
     i_dep = int(np.argmax(dep)) if dep.any() else len(t) - 1
-    pre_flare = dep & (t <= (flare_t if flare_t is not None else np.inf))
+    # CdR before the flare only: the row at the flare instant already has theta_flare, and below
+    # 2 v_h (vortex ring state) U_P -> 0 makes eq. 21 meaningless
+    pre_flare = dep & (t < (flare_t if flare_t is not None else np.inf))
     cdr = table["CdR"][pre_flare] if pre_flare.any() else np.array([0.0])
     av, aang = table["a_v"], table["a_ang"]
     return dict(

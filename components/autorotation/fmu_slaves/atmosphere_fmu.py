@@ -12,11 +12,21 @@ Every variable description ends in ``[unit]`` (build_tools/build_fmus.py turns i
 """
 from __future__ import annotations
 
+import os
+import sys
+
 import ctypes
 
 from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Real, String
 from pythonfmu.enums import Fmi2Status
 
+# FMUs loaded into one Python process share sys.modules: if the ``autorotation`` imported by an
+# FMU whose extracted folder has since been deleted (fmpy.simulate_fmu cleans up) is there, forget
+# it, so that this FMU imports its own copy (already-running FMUs keep the modules they hold).
+_loaded = sys.modules.get("autorotation")
+if _loaded is not None and not os.path.isdir(os.path.dirname(_loaded.__file__ or "")):
+    for _name in [n for n in sys.modules if n == "autorotation" or n.startswith("autorotation.")]:
+        del sys.modules[_name]
 import autorotation
 from autorotation.atmosphere import MODELS, get_atmosphere
 

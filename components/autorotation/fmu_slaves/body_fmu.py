@@ -22,6 +22,9 @@ touchdown_speed, touchdown_time) is in registered variables, so fmi2Get/SetFMUst
 """
 from __future__ import annotations
 
+import os
+import sys
+
 import ctypes
 import math
 
@@ -30,6 +33,13 @@ from pythonfmu import Boolean, DefaultExperiment, Fmi2Causality, Fmi2Initial, Fm
 from pythonfmu.enums import Fmi2Status
 from scipy.optimize import brentq
 
+# FMUs loaded into one Python process share sys.modules: if the ``autorotation`` imported by an
+# FMU whose extracted folder has since been deleted (fmpy.simulate_fmu cleans up) is there, forget
+# it, so that this FMU imports its own copy (already-running FMUs keep the modules they hold).
+_loaded = sys.modules.get("autorotation")
+if _loaded is not None and not os.path.isdir(os.path.dirname(_loaded.__file__ or "")):
+    for _name in [n for n in sys.modules if n == "autorotation" or n.startswith("autorotation.")]:
+        del sys.modules[_name]
 import autorotation
 from autorotation.atmosphere import get_atmosphere
 from autorotation.body import (STAGE_DIAMETER_M, STAGE_LENGTH_M, STAGE_MASS_KG, Stage, recovery_mass,

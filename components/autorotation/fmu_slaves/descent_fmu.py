@@ -19,11 +19,19 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 
 from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variability
 from pythonfmu import Boolean, Integer, Real
 from pythonfmu.enums import Fmi2Status
 
+# FMUs loaded into one Python process share sys.modules: if the ``autorotation`` imported by an
+# FMU whose extracted folder has since been deleted (fmpy.simulate_fmu cleans up) is there, forget
+# it, so that this FMU imports its own copy (already-running FMUs keep the modules they hold).
+_loaded = sys.modules.get("autorotation")
+if _loaded is not None and not os.path.isdir(os.path.dirname(_loaded.__file__ or "")):
+    for _name in [n for n in sys.modules if n == "autorotation" or n.startswith("autorotation.")]:
+        del sys.modules[_name]
 from autorotation.master import DEFAULT_RTOL
 
 _HERE = os.path.dirname(os.path.abspath(__file__))

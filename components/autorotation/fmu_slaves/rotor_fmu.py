@@ -23,6 +23,9 @@ All state (omega, rotor_deployed) is in registered variables, so fmi2Get/SetFMUs
 """
 from __future__ import annotations
 
+import os
+import sys
+
 import ctypes
 import math
 
@@ -30,6 +33,13 @@ from pythonfmu import (Boolean, DefaultExperiment, Fmi2Causality, Fmi2Initial, F
                        Integer, Real, String)
 from pythonfmu.enums import Fmi2Status
 
+# FMUs loaded into one Python process share sys.modules: if the ``autorotation`` imported by an
+# FMU whose extracted folder has since been deleted (fmpy.simulate_fmu cleans up) is there, forget
+# it, so that this FMU imports its own copy (already-running FMUs keep the modules they hold).
+_loaded = sys.modules.get("autorotation")
+if _loaded is not None and not os.path.isdir(os.path.dirname(_loaded.__file__ or "")):
+    for _name in [n for n in sys.modules if n == "autorotation" or n.startswith("autorotation.")]:
+        del sys.modules[_name]
 import autorotation
 from autorotation.atmosphere import get_atmosphere
 from autorotation.body import STAGE_MASS_KG, recovery_mass
@@ -220,6 +230,9 @@ class AutorotationRotor(Fmi2Slave):
             setattr(self, out, value)
 
     def _domega_dt(self, omega):
+        if not math.isfinite(omega):  # a diverging internal integration: say so, not IndexError
+            raise FloatingPointError(f"omega became {omega!r} inside the step (the coupling or the "
+                                     "internal integration diverged); try a smaller step")
         _, Q, _, _ = self._rotor.loads(self.V_c, omega, self.theta, self.rho, self.mu, self.weight)
         return float(Q) / self.I_rotor
 
@@ -227,6 +240,8 @@ class AutorotationRotor(Fmi2Slave):
     def do_step(self, current_time, step_size):
         try:
             problem = self._input_problem() or self._advance(current_time, step_size)
+        except FloatingPointError as e:
+            problem = str(e)
         except Exception as e:  # no exception may reach pythonfmu (see fail_initialisation)
             problem = f"internal error {e!r}"
         if problem is not None:

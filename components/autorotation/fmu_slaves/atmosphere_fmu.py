@@ -15,7 +15,6 @@ from __future__ import annotations
 import os
 import sys
 
-import ctypes
 
 from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Real, String
 from pythonfmu.enums import Fmi2Status
@@ -28,6 +27,7 @@ if _loaded is not None and not os.path.isdir(os.path.dirname(_loaded.__file__ or
     for _name in [n for n in sys.modules if n == "autorotation" or n.startswith("autorotation.")]:
         del sys.modules[_name]
 import autorotation
+from autorotation.fmu_support import fail_initialisation
 from autorotation.atmosphere import MODELS, get_atmosphere
 
 OUTPUTS = (
@@ -38,24 +38,6 @@ OUTPUTS = (
     ("g", "gravitational acceleration, universal gravitation [m/s2]"),
     ("speed_of_sound", "speed of sound sqrt(gamma R T) [m/s]"),
 )
-
-
-def fail_initialisation(slave, message):
-    """Log ``message`` as fmi2Error and raise ValueError: pythonfmu then returns fmi2Fatal.
-
-    pythonfmu 0.7.0 releases the slave, its class and its log queue once when an exception reaches it
-    (PySlaveInstance::handle_py_exception -> cleanPyObject) and again in fmi2FreeInstance: one release
-    too many, which frees them under the host's feet (segfault in a later fmi2Terminate,
-    fmi2FreeInstance or garbage collection).  One extra reference to each, owned by nobody, balances
-    it: fmi2FreeInstance then frees them as it should.  Never let any other exception escape.
-    """
-    slave.log(message, Fmi2Status.error)
-    try:
-        for obj in (slave, type(slave), slave.log_queue):
-            ctypes.pythonapi.Py_IncRef(ctypes.py_object(obj))
-    except (AttributeError, OSError):  # pragma: no cover - no Python C API reachable via ctypes
-        pass
-    raise ValueError(message)
 
 
 class AutorotationAtmosphere(Fmi2Slave):

@@ -26,7 +26,6 @@ from __future__ import annotations
 import os
 import sys
 
-import ctypes
 import math
 
 from pythonfmu import (Boolean, DefaultExperiment, Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability,
@@ -41,6 +40,7 @@ if _loaded is not None and not os.path.isdir(os.path.dirname(_loaded.__file__ or
     for _name in [n for n in sys.modules if n == "autorotation" or n.startswith("autorotation.")]:
         del sys.modules[_name]
 import autorotation
+from autorotation.fmu_support import fail_initialisation, rk4
 from autorotation.atmosphere import get_atmosphere
 from autorotation.body import STAGE_MASS_KG, recovery_mass
 from autorotation.inflow import check_inflow_model
@@ -60,37 +60,6 @@ PERFORMANCE = (  # output name, key of Rotor.performance, value before deploymen
     ("lambda_axial", "lambda_axial", 0.0, "axial advance ratio U_P / (omega R) (eq. 22) [1]"),
     ("stalled_fraction", "stalled_fraction", 1.0, "fraction of the blade span beyond the stall angle [1]"),
 )
-
-
-def rk4(f, y, t_span, dt_max):
-    """Classical Runge-Kutta 4 of dy/dt = f(y) over t_span in equal substeps of at most dt_max."""
-    n = max(1, math.ceil(t_span / dt_max - 1e-9))
-    h = t_span / n
-    for _ in range(n):
-        k1 = f(y)
-        k2 = f(y + 0.5 * h * k1)
-        k3 = f(y + 0.5 * h * k2)
-        k4 = f(y + h * k3)
-        y = y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-    return y
-
-
-def fail_initialisation(slave, message):
-    """Log ``message`` as fmi2Error and raise ValueError: pythonfmu then returns fmi2Fatal.
-
-    pythonfmu 0.7.0 releases the slave, its class and its log queue once when an exception reaches it
-    (PySlaveInstance::handle_py_exception -> cleanPyObject) and again in fmi2FreeInstance: one release
-    too many, which frees them under the host's feet (segfault in a later fmi2Terminate,
-    fmi2FreeInstance or garbage collection).  One extra reference to each, owned by nobody, balances
-    it: fmi2FreeInstance then frees them as it should.  Never let any other exception escape.
-    """
-    slave.log(message, Fmi2Status.error)
-    try:
-        for obj in (slave, type(slave), slave.log_queue):
-            ctypes.pythonapi.Py_IncRef(ctypes.py_object(obj))
-    except (AttributeError, OSError):  # pragma: no cover - no Python C API reachable via ctypes
-        pass
-    raise ValueError(message)
 
 
 class AutorotationRotor(Fmi2Slave):

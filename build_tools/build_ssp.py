@@ -33,6 +33,9 @@ sys.path.insert(0, str(ROOT / "components"))
 
 from fmpy import read_model_description  # noqa: E402
 
+sys.path.insert(0, str(ROOT / "build_tools"))
+from build_fmus import _write_zip  # noqa: E402
+
 from autorotation.descent import Design, Scenario  # noqa: E402
 from autorotation.master import COMPONENTS, parameter_values  # noqa: E402
 
@@ -53,7 +56,6 @@ CONNECTIONS = [  # (start element, start connector, end element, end connector)
 ]
 STOP_TIME = 400.0
 BASE_STEP = 0.05
-ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 TYPE_TAG = {"Real": "Real", "Integer": "Integer", "Enumeration": "Integer", "Boolean": "Boolean",
             "String": "String"}
 
@@ -79,10 +81,10 @@ def element_order(fmu_dir: Path) -> list:
     """Components in instantiation order (libcosim instantiates in element order).
 
     The three component FMUs share one Python interpreter, hence ``sys.modules``: in a fresh
-    process the first FMU that imports ``autorotation`` provides the package to all three, and
-    each FMU carries only its slave's import closure of the package (build_tools/build_fmus.py).
-    So the FMU whose package copy contains the others' goes first; if none does, the SSP runs
-    only in a host where ``autorotation`` is importable (then it shadows the copies), and we warn.
+    process the first FMU that imports ``autorotation`` provides the package to all three.  Every
+    FMU now carries the same modules (build_tools/build_fmus.py), so any order works; the check
+    stays as a guard: the FMU whose package copy contains the others' goes first, and if none
+    does, the SSP runs only in a host where ``autorotation`` is importable, and we warn.
     """
     mods = {c: _package_modules(fmu_dir / f"{c}.fmu") for c in COMPONENTS}
     order = sorted(COMPONENTS, key=lambda c: (-len(mods[c]), COMPONENTS.index(c)))
@@ -151,15 +153,7 @@ def build_ssp(fmu_dir: Path = ROOT / "fmus", out: Path | None = None) -> Path:
     entries = {"SystemStructure.ssd": build_ssd(fmu_dir)}
     for c in COMPONENTS:
         entries[f"resources/{c}.fmu"] = (fmu_dir / f"{c}.fmu").read_bytes()
-    tmp = out.with_name(out.name + ".tmp")
-    with zipfile.ZipFile(tmp, "w") as zf:
-        for name in sorted(entries):
-            info = zipfile.ZipInfo(name, date_time=ZIP_DATE)
-            info.compress_type = zipfile.ZIP_DEFLATED
-            info.create_system = 3
-            info.external_attr = 0o100644 << 16
-            zf.writestr(info, entries[name], compresslevel=9)
-    tmp.replace(out)
+    _write_zip(out, entries)  # sorted, fixed timestamps: byte-identical rebuilds
     return out
 
 

@@ -105,9 +105,12 @@ class Stage:
         return self.cd * self.base_area_m2
 
 
-def stage_drag(rho, v, drag_area_m2):
-    """Stage drag D_stage = 1/2 rho Cd A v|v| in N (eq. 14), positive upward for a descent v > 0."""
-    return 0.5 * rho * drag_area_m2 * v * np.abs(v)
+def stage_drag(rho, v, drag_area_m2, xp=None):
+    """Stage drag D_stage = 1/2 rho Cd A v|v| in N (eq. 14), positive upward for a descent v > 0.
+
+    ``xp``: array namespace (:mod:`autorotation.backend`; default numpy), so that the optimal
+    flare evaluates this very expression symbolically."""
+    return 0.5 * rho * drag_area_m2 * v * (np.abs(v) if xp is None else xp.abs(v))
 
 
 def vertical_acceleration(thrust_N, drag_N, mass_kg, g):

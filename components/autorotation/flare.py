@@ -44,6 +44,7 @@ import numpy as np
 from . import inflow as _inflow
 from . import rotor as _rotor
 from .backend import CASADI
+from .body import stage_drag
 from .descent import G0, Design, DescentModel, Scenario, simulate_descent
 
 PAPER_FLARE_MAX_G = 2.24  # the paper's step-flare peak (section 3.4.1)
@@ -167,8 +168,7 @@ class FlareDynamics:
         u = ca.SX.sym("u")
         h, v, omega, theta = x[0], x[1], x[2], x[3]
         rho, mu, g = self.atmosphere_sym(h)
-        # eq. 14, the expression of body.stage_drag with casadi's fabs for np.abs
-        drag = 0.5 * rho * self.model.drag_area_m2 * v * ca.fabs(v)
+        drag = stage_drag(rho, v, self.model.drag_area_m2, xp=CASADI)  # eq. 14
 
         def loads(v_i):
             return _rotor.thrust_torque(v - v_i, omega, theta, rho, mu, nb, chord, x_sec, dx,

@@ -7,7 +7,7 @@ For each scenario (default: both; "flare" is the paper's section 3.4.1 case, the
 20 m) it runs, in ONE process and one go, the fast path at tight tolerance (simulate_descent,
 rtol 1e-8, the reference), the master with a fixed communication step H in
 {0.4, 0.2, 0.1, 0.05, 0.02, 0.01} s (Gauss-Seidel) and adaptive with rtol in {1e-3, 1e-4, 1e-5}
-for both couplings (gs: Gauss-Seidel, the default; pc: predictor-corrector, also at 3e-6), and
+for both couplings (gs: Gauss-Seidel, the default; pc: predictor-corrector, also at 5e-6 and 3e-6), and
 prints a markdown table: communication steps (accepted; for the adaptive master also every
 Gauss-Seidel pass, trials and predictors included, and the rejections), wall time (each run
 includes loading and instantiating the three FMUs)
@@ -51,7 +51,7 @@ def bench(name, scenario, design=Design()):
     for H in FIXED:
         rows.append(("fixed", H, run_case(design, scenario, fixed_step=H)))
     for coupling in ("gs", "pc"):
-        for r in RTOLS + ((3e-6,) if coupling == "pc" else ()):
+        for r in RTOLS + ((5e-6, 3e-6) if coupling == "pc" else ()):
             rows.append((f"adaptive-{coupling}", r, run_case(design, scenario, rtol=r,
                                                              coupling=coupling)))
     return dict(scenario=name, reference=dict(touchdown_speed_m_s=ref["touchdown_speed_m_s"],

@@ -116,7 +116,7 @@ class Atmosphere:
                     f"[{self.h_min_m:g}, {self.h_max_m:g}] m: got {np.min(h):g}..{np.max(h):g} m"
                 )
         u = (h - self._h0) * self._inv_dh
-        i = np.clip(u.astype(np.intp), 0, self._n - 2)
+        i = np.minimum(np.maximum(u.astype(np.intp), 0), self._n - 2)  # cheaper than np.clip
         w = (u - i)[..., None]
         row = self._table[i] * (1.0 - w) + self._table[i + 1] * w
         return row[..., 0], row[..., 1]

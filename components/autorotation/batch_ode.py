@@ -37,13 +37,15 @@ def integrate_independent(fun, make_fun, y0, rtol=1e-5, atol=1e-5, h0=1e-3, max_
     for _ in range(max_iter):
         h = np.minimum(h, 1.0 - s)
         K[0] = f
+        Kf = K.reshape(7, -1)  # stage combinations as one BLAS dot each (np.tensordot: +20 us)
+        hc = h[:, None]
         for i in range(1, 6):
-            dy = np.tensordot(_A[i, :i], K[:i], axes=(0, 0)) * h[:, None]
+            dy = np.dot(_A[i, :i], Kf[:i]).reshape(y.shape) * hc
             K[i] = fun(s + _C[i] * h, y + dy)
-        y_new = y + np.tensordot(_B, K[:6], axes=(0, 0)) * h[:, None]
+        y_new = y + np.dot(_B, Kf[:6]).reshape(y.shape) * hc
         f_new = fun(s + h, y_new)
         K[6] = f_new
-        err_vec = np.tensordot(_E, K, axes=(0, 0)) * h[:, None]
+        err_vec = np.dot(_E, Kf).reshape(y.shape) * hc
         scale = atol + rtol * np.maximum(np.abs(y), np.abs(y_new))
         err = np.sqrt(np.mean((err_vec / scale) ** 2, axis=1))
         ok = (err <= 1.0) | (h <= 1e-12)

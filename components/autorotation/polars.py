@@ -87,8 +87,9 @@ class Polar:
 
     def _re_position(self, reynolds):
         """Cell index j (float) and fraction fy along log10 Re, Re clipped to the grid."""
-        y = np.clip(np.log10(reynolds) * self._inv_dlog10_re + self._log10_re_offset,
-                    0.0, self._n_re_cells)
+        # (np.minimum/np.maximum: np.clip costs ~7 us of overhead per call on small arrays)
+        y = np.minimum(np.maximum(np.log10(reynolds) * self._inv_dlog10_re + self._log10_re_offset,
+                                  0.0), self._n_re_cells)
         j = np.minimum(np.floor(y), self._n_re_cells - 1.0)
         return j, y - j
 

@@ -57,17 +57,22 @@ def induced_velocity(V_c, v_h, xp=NUMPY, smooth_width=None):
     """
     if smooth_width is not None:
         return _smooth_induced_velocity(V_c, v_h, xp, smooth_width)
+    vi_wb, vi_cl, vi_vrs = _branches(V_c, v_h, xp, lambda z: xp.maximum(z, 0.0), xp.abs(V_c))
+    return xp.where(V_c >= 2.0 * v_h, vi_wb, xp.where(V_c >= 0.0, vi_vrs, vi_cl))
+
+
+def _branches(V_c, v_h, xp, positive_part, climb_speed):
+    """v_i of the windmill brake state (eq. 24, cancellation-free), of climb and of the vortex
+    ring state (Leishman's polynomial, made continuous at 2 v_h), each evaluated for every V_c.
+
+    positive_part(z): max(z, 0) for the exact curve (guards the sqrt of the branch not taken), a
+    smooth version for the C2 curve; climb_speed: |V_c| (exact) or -V_c (its continuation)."""
     vh2 = v_h * v_h
-    # windmill brake state, eq. 24 (argument of sqrt guarded for the branch not taken)
-    root_wb = xp.sqrt(xp.maximum(0.25 * V_c * V_c - vh2, 0.0))
-    vi_wb = vh2 / xp.maximum(0.5 * V_c + root_wb, 1e-300)
-    # climb
-    vi_cl = vh2 / xp.maximum(0.5 * xp.abs(V_c) + xp.sqrt(0.25 * V_c * V_c + vh2), 1e-300)
-    # vortex ring state
+    vi_wb = vh2 / xp.maximum(0.5 * V_c + xp.sqrt(positive_part(0.25 * V_c * V_c - vh2)), 1e-300)
+    vi_cl = vh2 / xp.maximum(0.5 * climb_speed + xp.sqrt(0.25 * V_c * V_c + vh2), 1e-300)
     x = -V_c / xp.maximum(v_h, 1e-12)
     poly = _K[0] + x * (_K[1] + x * (_K[2] + x * (_K[3] + x * _K[4]))) + _VRS_CONTINUITY * x / -2.0
-    vi_vrs = v_h * poly
-    return xp.where(V_c >= 2.0 * v_h, vi_wb, xp.where(V_c >= 0.0, vi_vrs, vi_cl))
+    return vi_wb, vi_cl, v_h * poly
 
 
 def _smoothstep(t, xp):
@@ -97,15 +102,9 @@ def _smooth_induced_velocity(V_c, v_h, xp, smooth_width):
     """
     if not (0.0 < float(smooth_width) <= 1.0):
         raise ValueError(f"smooth_width must lie in (0, 1] (units of v_h), got {smooth_width!r}")
-    vh2 = v_h * v_h
     w = smooth_width * xp.maximum(v_h, 1e-12)
-    z = 0.25 * V_c * V_c - vh2
-    root_wb = xp.sqrt(0.5 * (z + xp.sqrt(z * z + (w * w) * (w * w))))
-    vi_wb = vh2 / xp.maximum(0.5 * V_c + root_wb, 1e-300)
-    vi_cl = vh2 / xp.maximum(-0.5 * V_c + xp.sqrt(0.25 * V_c * V_c + vh2), 1e-300)
-    x = -V_c / xp.maximum(v_h, 1e-12)
-    poly = _K[0] + x * (_K[1] + x * (_K[2] + x * (_K[3] + x * _K[4]))) + _VRS_CONTINUITY * x / -2.0
-    vi_vrs = v_h * poly
+    d2 = (w * w) * (w * w)
+    vi_wb, vi_cl, vi_vrs = _branches(V_c, v_h, xp, lambda z: 0.5 * (z + xp.sqrt(z * z + d2)), -V_c)
     s_wb = _smoothstep((V_c - 2.0 * v_h) / w + 0.5, xp)
     s_cl = _smoothstep(-V_c / w + 0.5, xp)
     return vi_vrs + s_wb * (vi_wb - vi_vrs) + s_cl * (vi_cl - vi_vrs)

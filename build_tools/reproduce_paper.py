@@ -14,6 +14,7 @@ import sys
 import time
 
 import numpy as np
+from tqdm import tqdm
 
 from autorotation.descent import Design, Scenario, simulate_descent
 
@@ -39,8 +40,16 @@ PAPER = {
 }
 
 
+_BAR = tqdm(desc="descents simulated", unit=" run", file=sys.stderr, leave=False)
+
+
+def _run(design, scenario, **kw):
+    _BAR.update()
+    return simulate_descent(design, scenario, **kw)
+
+
 def n_peaks(theta_deg, scenario):
-    return len(simulate_descent(Design.from_deg(theta_deg), scenario).summary["a_v_peaks"])
+    return len(_run(Design.from_deg(theta_deg), scenario).summary["a_v_peaks"])
 
 
 def stall_boundary(scenario, lo=-3.5, hi=-2.0, tol=0.005):
@@ -55,13 +64,13 @@ def stall_boundary(scenario, lo=-3.5, hi=-2.0, tol=0.005):
 
 def model_row(inflow: str) -> dict:
     sc = Scenario(inflow=inflow)
-    r = simulate_descent(Design(), sc, rtol=1e-7)
+    r = _run(Design(), sc, rtol=1e-7)
     s, tb = r.summary, r.table
     pk, ak = s["a_v_peaks"], s["a_ang_peaks"]
     second = pk[-1] if len(pk) >= 2 else (math.nan, math.nan)
     i2 = int(np.argmin(np.abs(tb["t"] - second[0]))) if len(pk) >= 2 else None
     dep = tb["deployed"] > 0
-    fl = simulate_descent(Design(), sc.with_flare(20.0, 0.0), rtol=1e-7).summary
+    fl = _run(Design(), sc.with_flare(20.0, 0.0), rtol=1e-7).summary
     return {
         "deploy height [m]": s["deploy_height_m"],
         "deploy speed [m/s]": s["deploy_speed_m_s"],
@@ -129,6 +138,7 @@ def main(argv=None):
     for k, p in PAPER.items():
         print(f"| {k} | {fmt(p)} | {fmt(rows['paper'][k])} | {fmt(rows['momentum'][k])} |")
     bug = flare_with_thesis_bug()
+    _BAR.close()
     print("\nWith the thesis script's vortex-ring-state bug emulated (paper inflow): flare touchdown "
           f"{bug['flare (theta -> 0 below 20 m): touchdown [m/s]']:.2f} m/s, peak "
           f"{bug['flare: peak a_v [g]']:.2f} g (paper: 3.89 m/s, 2.24 g).")

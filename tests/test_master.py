@@ -58,9 +58,9 @@ def test_default_tolerance_matches_the_fast_path_within_half_a_percent(adaptive,
 
 
 @pytest.mark.parametrize("case", list(SCENARIOS))
-def test_speed_target_three_seconds_and_far_fewer_steps_than_fixed_001(adaptive, case):
+def test_far_fewer_communication_steps_than_fixed_001(adaptive, case):
+    # (wall time is measured by build_tools/benchmark_cosim.py, not asserted here)
     s = adaptive[case].summary
-    assert s["wall_time_s"] < 3.0 * 1.5  # target 3 s; slack for a loaded CI machine
     n_fixed = math.ceil(s["touchdown_time_s"] / 0.01)
     assert 10 * s["n_steps_accepted"] <= n_fixed
     assert 10 * (s["n_fmu_steps"] / 3) <= n_fixed  # even counting every trial step

@@ -274,49 +274,32 @@ class Component:
         return self.fmu.getString([v.valueReference])[0]
 
     # --- fast paths ------------------------------------------------------------------------
-    def real_port(self, names):
-        """Pre-built (vr array, value array) for a fixed list of Real variables."""
-        from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+    def port(self, names):
+        """Pre-built (vr array, value array, n, names, is_real) for a fixed list of variables of
+        one type, Real or Boolean (taken from the model description)."""
+        from fmpy.fmi2 import fmi2Boolean, fmi2Real, fmi2ValueReference
 
-        for n in names:
-            if self._var(n).type != "Real":
-                raise ValueError(f"{self.name}.fmu variable {n!r} is {self.vars[n].type}, not Real")
+        types = {self._var(n).type for n in names} or {"Real"}
+        if len(types) != 1 or not types <= {"Real", "Boolean"}:
+            raise ValueError(f"{self.name}.fmu variables {list(names)} must all be Real or all "
+                             f"Boolean, got {sorted(types)}")
+        real = types == {"Real"}
         vrs = (fmi2ValueReference * len(names))(*[self.vars[n].valueReference for n in names])
-        return vrs, (fmi2Real * len(names))(), len(names), tuple(names)
+        return vrs, ((fmi2Real if real else fmi2Boolean) * len(names))(), len(names), tuple(names), real
 
-    def bool_port(self, names):
-        from fmpy.fmi2 import fmi2Boolean, fmi2ValueReference
-
-        vrs = (fmi2ValueReference * len(names))(*[self._var(n).valueReference for n in names])
-        return vrs, (fmi2Boolean * len(names))(), len(names), tuple(names)
-
-    def set_reals(self, port, values):
-        vrs, buf, n, _ = port
-        buf[:] = values
-        st = self._setReal(self.c, vrs, n, buf)
+    def set_port(self, port, values):
+        vrs, buf, n, _, real = port
+        buf[:] = values if real else [1 if x else 0 for x in values]
+        st = (self._setReal if real else self._setBoolean)(self.c, vrs, n, buf)
         if st > 1:
-            self.check(st, "fmi2SetReal")
+            self.check(st, "fmi2SetReal" if real else "fmi2SetBoolean")
 
-    def get_reals(self, port):
-        vrs, buf, n, _ = port
-        st = self._getReal(self.c, vrs, n, buf)
+    def get_port(self, port):
+        vrs, buf, n, _, real = port
+        st = (self._getReal if real else self._getBoolean)(self.c, vrs, n, buf)
         if st > 1:
-            self.check(st, "fmi2GetReal")
-        return buf[:]
-
-    def set_bools(self, port, values):
-        vrs, buf, n, _ = port
-        buf[:] = [1 if x else 0 for x in values]
-        st = self._setBoolean(self.c, vrs, n, buf)
-        if st > 1:
-            self.check(st, "fmi2SetBoolean")
-
-    def get_bools(self, port):
-        vrs, buf, n, _ = port
-        st = self._getBoolean(self.c, vrs, n, buf)
-        if st > 1:
-            self.check(st, "fmi2GetBoolean")
-        return [bool(x) for x in buf]
+            self.check(st, "fmi2GetReal" if real else "fmi2GetBoolean")
+        return buf[:] if real else [bool(x) for x in buf]
 
     def do_step(self, t, H):
         st = self._doStep(self.c, t, H, 0)  # noSetFMUStatePriorToCurrentPoint = false: we roll back
@@ -528,29 +511,23 @@ class CoSimulation:
             c.initialize(0.0, stop_time)
         atm, rot, bod = self.comp["atmosphere"], self.comp["rotor"], self.comp["body"]
         # ports
-        self._atm_in = atm.real_port(["h"])
-        self._atm_out = atm.real_port(["rho", "mu", "g"])
+        self._atm_in = atm.port(["h"])
+        self._atm_out = atm.port(["rho", "mu", "g"])
         rin = ["V_c", "rho", "mu", "theta", "weight"]
-        self._rot_in = rot.real_port([n for n in rin if rot.has(n)])
-        self._rot_dep = rot.bool_port(["deployed"]) if rot.has("deployed") and \
-            rot.vars["deployed"].type == "Boolean" else None
-        self._rot_dep_real = rot.real_port(["deployed"]) if rot.has("deployed") and \
-            rot.vars["deployed"].type == "Real" else None
+        self._rot_in = rot.port([n for n in rin if rot.has(n)])
+        self._rot_dep = rot.port(["deployed"]) if rot.has("deployed") else None
         rout = ["omega", "thrust", "torque", "domega_dt", "v_i", "U_P", "CdR", "lambda_axial",
                 "stalled_fraction"]
-        self._rot_out = rot.real_port([n for n in rout if rot.has(n)])
-        self._rot_thrust = rot.real_port(["thrust"])
-        self._rot_const = rot.real_port([n for n in ("m_recovery", "I_rotor") if rot.has(n)])
+        self._rot_out = rot.port([n for n in rout if rot.has(n)])
+        self._rot_thrust = rot.port(["thrust"])
+        self._rot_const = rot.port([n for n in ("m_recovery", "I_rotor") if rot.has(n)])
         bin_ = [n for n in ("thrust", "rho", "g", "m_recovery") if bod.has(n)]
-        self._bod_in = bod.real_port(bin_)
+        self._bod_in = bod.port(bin_)
         bout = [n for n in ("h", "v", "a_v", "stage_drag", "touchdown_speed", "touchdown_time")
                 if bod.has(n)]
-        self._bod_out = bod.real_port(bout)
-        self._bod_td = None
-        if bod.has("touched_down"):
-            self._bod_td = (bod.bool_port(["touched_down"]) if bod.vars["touched_down"].type ==
-                            "Boolean" else bod.real_port(["touched_down"]))
-        const = dict(zip(self._rot_const[3], rot.get_reals(self._rot_const)))
+        self._bod_out = bod.port(bout)
+        self._bod_td = bod.port(["touched_down"]) if bod.has("touched_down") else None
+        const = dict(zip(self._rot_const[3], rot.get_port(self._rot_const)))
         self.m_recovery = const.get("m_recovery", float(self.design.geometry().recovery_mass_kg))
         self.mass_kg = self.scenario.stage.mass_kg + self.m_recovery
         if self.scenario.flare_height_m is not None and not rot.has("theta"):
@@ -562,7 +539,7 @@ class CoSimulation:
         self.landed = False
         self.touchdown = None  # (t, v) once landed
         self.cache = self._read_body({})
-        self.cache.update(zip(self._rot_out[3], rot.get_reals(self._rot_out)))
+        self.cache.update(zip(self._rot_out[3], rot.get_port(self._rot_out)))
         self.cache.setdefault("omega", 0.0)
         self.cache["rho"], self.cache["mu"], self.cache["g"] = (math.nan,) * 3
         self.rows = []
@@ -574,14 +551,8 @@ class CoSimulation:
     # --- one coupled step -------------------------------------------------------------------
     def _read_body(self, out):
         bod = self.comp["body"]
-        out.update(zip(self._bod_out[3], bod.get_reals(self._bod_out)))
-        if self._bod_td is not None:
-            port = self._bod_td
-            vals = bod.get_bools(port) if port[1]._type_.__name__ != "c_double" else \
-                bod.get_reals(port)
-            out["touched_down"] = bool(vals[0])
-        else:
-            out["touched_down"] = False
+        out.update(zip(self._bod_out[3], bod.get_port(self._bod_out)))
+        out["touched_down"] = self._bod_td is not None and bool(bod.get_port(self._bod_td)[0])
         return out
 
     def _hook(self, cname, t, names, values):
@@ -626,9 +597,9 @@ class CoSimulation:
         vals = [c["h"] if corrector is None else corrector["h_mid"]]
         if hook:
             vals = self._hook("atmosphere", t, self._atm_in[3], vals)
-        atm.set_reals(self._atm_in, vals)
+        atm.set_port(self._atm_in, vals)
         atm.do_step(t, H)
-        rho, mu, g = atm.get_reals(self._atm_out)
+        rho, mu, g = atm.get_port(self._atm_out)
         c["rho"], c["mu"], c["g"] = rho, mu, g
         c["h_atm"] = vals[0]
         # 2. rotor with V_c = v(t) (corrector: v_mid), theta, weight, deployment flag
@@ -637,21 +608,19 @@ class CoSimulation:
         vals = [src[n] for n in self._rot_in[3]]
         if hook:
             vals = self._hook("rotor", t, self._rot_in[3], vals)
-        rot.set_reals(self._rot_in, vals)
+        rot.set_port(self._rot_in, vals)
         if self._rot_dep is not None:
-            rot.set_bools(self._rot_dep, [self.deployed])
-        elif self._rot_dep_real is not None:
-            rot.set_reals(self._rot_dep_real, [1.0 if self.deployed else 0.0])
-        T_start = rot.get_reals(self._rot_thrust)[0] if want_start_thrust else None
+            rot.set_port(self._rot_dep, [float(self.deployed)])
+        T_start = rot.get_port(self._rot_thrust)[0] if want_start_thrust else None
         rot.do_step(t, H)
         if corrector is not None:
             # the thrust at t + H: omega(t + H), the predicted v(t + H) and the air at the
             # predicted h(t + H) (direct feedthrough, read without stepping the atmosphere)
-            atm.set_reals(self._atm_in, [corrector["h_end"]])
-            rho1, mu1, g1 = atm.get_reals(self._atm_out)
+            atm.set_port(self._atm_in, [corrector["h_end"]])
+            rho1, mu1, g1 = atm.get_port(self._atm_out)
             src.update(V_c=corrector["v_end"], rho=rho1, mu=mu1, weight=self.mass_kg * g1)
-            rot.set_reals(self._rot_in, [src[n] for n in self._rot_in[3]])
-        c.update(zip(self._rot_out[3], rot.get_reals(self._rot_out)))
+            rot.set_port(self._rot_in, [src[n] for n in self._rot_in[3]])
+        c.update(zip(self._rot_out[3], rot.get_port(self._rot_out)))
         # 3. body with the fresh thrust (corrector: the mean over the step)
         thrust = c.get("thrust", 0.0) if corrector is None else \
             0.5 * (corrector["T_start"] + c.get("thrust", 0.0))
@@ -659,7 +628,7 @@ class CoSimulation:
         vals = [src[n] for n in self._bod_in[3]]
         if hook:
             vals = self._hook("body", t, self._bod_in[3], vals)
-        bod.set_reals(self._bod_in, vals)
+        bod.set_port(self._bod_in, vals)
         bod.do_step(t, H)
         self._read_body(c)
         return T_start
@@ -745,9 +714,9 @@ class CoSimulation:
         c = self.cache
         if c.get("h_atm") != r[1]:
             atm = self.comp["atmosphere"]
-            atm.set_reals(self._atm_in, [max(r[1], 0.0)])
+            atm.set_port(self._atm_in, [max(r[1], 0.0)])
             atm.do_step(self.t, 1e-6)
-            c["rho"], c["mu"], c["g"] = atm.get_reals(self._atm_out)
+            c["rho"], c["mu"], c["g"] = atm.get_port(self._atm_out)
         self.rows[-1] = r[:14] + (c["rho"], c["mu"], c["g"]) + r[17:]
 
     def _y(self, t_end):

@@ -89,6 +89,23 @@ def test_paper_scenario_summary_equals_numpy(inflow, atmosphere, flare):
     _compare(fast, ref)
 
 
+@pytest.mark.parametrize("atmosphere, dT, mass_factor", [("thesis", 15.0, 0.95), ("isa", -15.0, 1.05)],
+                         ids=lambda v: str(v))
+def test_off_standard_day_and_mass_dispersion_equal_numpy(atmosphere, dT, mass_factor):
+    """The dispersion options (ISA+dT day, recovery-mass factor) in the kernel: the same summary as
+    numpy, and they change it (a hot, light descent is not the nominal one)."""
+    sc = Scenario(atmosphere=atmosphere, temperature_offset_K=dT, mass_factor=mass_factor,
+                  flare_height_m=20.0)
+    fast = simulate_descent(Design(), sc, rtol=RTOL_NATIVE, backend="native")
+    assert fast.summary["n_rhs_evaluations"] != simulate_descent(Design(), sc, backend="numpy").summary[
+        "n_rhs_evaluations"]  # really the compiled path
+    _compare(fast, simulate_descent(Design(), sc, rtol=RTOL_NUMPY["paper"], backend="numpy"))
+    nominal = simulate_descent(Design(), Scenario(atmosphere=atmosphere, flare_height_m=20.0),
+                               rtol=RTOL_NATIVE, backend="native").summary
+    assert fast.summary["total_mass_kg"] == pytest.approx(nominal["total_mass_kg"] * mass_factor, rel=1e-15)
+    assert abs(fast.summary["touchdown_time_s"] / nominal["touchdown_time_s"] - 1) > 1e-3
+
+
 def test_table_rows_are_the_numpy_outputs_at_the_same_states():
     """Every column of the C table equals DescentModel.outputs evaluated by numpy at the C table's
     own (t, h, v, omega, theta, deployed): the C output evaluation is the numpy one."""

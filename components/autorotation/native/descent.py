@@ -49,7 +49,8 @@ class ArScenario(ctypes.Structure):
 
     _fields_ = [("h0", _D), ("v0", _D), ("t_deploy", _D), ("flare", _I), ("h_flare", _D),
                 ("theta_flare", _D), ("atmosphere", _I), ("stage_mass", _D), ("drag_area", _D),
-                ("rtol", _D), ("atol", _D), ("output_dt", _D), ("t_max", _D), ("table_threads", _I)]
+                ("rtol", _D), ("atol", _D), ("output_dt", _D), ("t_max", _D), ("table_threads", _I),
+                ("temperature_offset", _D), ("mass_factor", _D)]
 
 
 class ArDescentResult(ctypes.Structure):
@@ -148,7 +149,8 @@ def scenario_struct(sc, rtol, output_dt) -> ArScenario:
                       h_flare=float(sc.flare_height_m) if flare else 0.0, theta_flare=sc.flare_theta_rad,
                       atmosphere=ATMOSPHERE[sc.atmosphere], stage_mass=sc.stage.mass_kg,
                       drag_area=sc.stage.drag_area_m2, rtol=rtol, atol=rtol, output_dt=output_dt,
-                      t_max=T_MAX_S, table_threads=default_threads())
+                      t_max=T_MAX_S, table_threads=default_threads(),
+                      temperature_offset=sc.temperature_offset_K, mass_factor=sc.mass_factor)
 
 
 def run(design, sc, rtol, output_dt) -> dict:

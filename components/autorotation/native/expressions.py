@@ -25,6 +25,8 @@ Functions (inputs -> outputs, SI units; names are the symbols of the paper):
 ``arx_stage``        (L, D) -> Cd_stage A_base (eq. 14's drag area)
 ``arx_body``         (T, rho, v, m, g, CdA) -> (D_stage, a_v), eqs. 14 and 16
 ``arx_atmosphere_<model>``  (h, table) -> (rho, T, p, mu, a, g)
+``arx_offset_day``   an ISA+dT day applied after the lookup (``atmosphere.temperature_offset``, then
+                    the gas properties at the new temperature): (rho, T, dT) -> (rho_day, T_day, p, mu, a)
 """
 from __future__ import annotations
 
@@ -170,8 +172,19 @@ class KernelBuilder:
              _atm.speed_of_sound(T, CASADI), _atm.gravity(h)],
             ["h", "table"], ["rho", "T", "p", "mu", "a", "g"])
 
+    def offset_day(self):
+        """Atmosphere.rho_mu_g's off-standard day: pressure held, T' = T + dT (the C glue calls it
+        only for dT != 0, as numpy skips it at 0)."""
+        rho, T, dT = self._sym("rho", "T", "dT")
+        rho2, T2 = _atm.temperature_offset(rho, T, dT)
+        return self.ca.Function("arx_offset_day", [rho, T, dT],
+                                [rho2, T2, _atm.pressure(rho2, T2), _atm.sutherland_viscosity(T2),
+                                 _atm.speed_of_sound(T2, CASADI)],
+                                ["rho", "T", "dT"], ["rho_day", "T_day", "p", "mu", "a"])
+
     def functions(self):
         """Every function of the kernel, in a fixed order (the generated file is byte-stable)."""
         return [self.element(), self.element(loads_only=True), self.hover(), self.induced(),
                 self.rotor_derived(), self.geometry(),
-                self.stage(), self.body(), self.atmosphere("thesis"), self.atmosphere("isa")]
+                self.stage(), self.body(), self.atmosphere("thesis"), self.atmosphere("isa"),
+                self.offset_day()]

@@ -254,13 +254,13 @@ BACKENDS = ("auto", "native", "numpy")
 
 def _scenario_needs_numpy(sc) -> str | None:
     """Why the compiled kernel cannot run scenario ``sc`` (None if it can): the inflow options
-    beyond the paper's models (johnson, tip loss, ground effect, dynamic inflow, kappa) and the
-    dispersion options (temperature offset, mass factor) exist in the numpy core only so far."""
+    beyond the paper's models (johnson, tip loss, ground effect, dynamic inflow, kappa) exist in the
+    numpy core only so far (the dispersion options, temperature offset and mass factor, are in the
+    kernel)."""
     if sc.inflow not in ("paper", "momentum"):
         return f"the {sc.inflow!r} inflow"
     for name, default in (("tip_loss", False), ("ground_effect", False), ("dynamic_inflow", False),
-                          ("induced_power_factor", 1.0), ("temperature_offset_K", 0.0),
-                          ("mass_factor", 1.0)):
+                          ("induced_power_factor", 1.0)):
         if getattr(sc, name, default) != default:
             return f"{name}={getattr(sc, name)!r}"
     return None

@@ -30,12 +30,18 @@ typedef struct {
     int failed;
 } Model;
 
+/* the air at height h: Atmosphere.rho_mu_g(h, check=False, temperature_offset_K) */
+static int air(Model *m, double h, ArAtmosphereOut *a) {
+    if (ar_atmosphere_unchecked(m->t, m->wk, m->s->atmosphere, h, a) != AR_OK) return AR_ENUMERIC;
+    return ar_atmosphere_offset_day(m->wk, m->s->temperature_offset, a);
+}
+
 /* DescentModel.rates: (dh/dt, dv/dt, d omega/dt) at y = (h, v, omega) */
 static void rates(Model *m, const double *y, double *f) {
     ArAtmosphereOut a;
     double h = y[0] > 0. ? y[0] : 0., T = 0., Q = 0., v_i, drag, a_v, domega = 0.;
     ++m->nfev;
-    if (ar_atmosphere_unchecked(m->t, m->wk, m->s->atmosphere, h, &a) != AR_OK) m->failed = 1;
+    if (air(m, h, &a) != AR_OK) m->failed = 1;
     if (m->deployed) {
         if (ar_rotor_loads(m->t, m->wk, m->r, y[1], y[2], m->theta, a.rho, a.mu, m->mass * a.g,
                            &m->guess, &T, &Q, &v_i) != AR_OK)
@@ -251,7 +257,7 @@ static int output_row(Model *m, double t, const double *y, double theta, int dep
     ArAtmosphereOut a;
     ArRotorOut o;
     double h = y[0] > 0. ? y[0] : 0., drag, a_v;
-    if (ar_atmosphere_unchecked(m->t, m->wk, m->s->atmosphere, h, &a) != AR_OK) return AR_ENUMERIC;
+    if (air(m, h, &a) != AR_OK) return AR_ENUMERIC;
     if (deployed) {
         if (ar_rotor_performance_from(m->t, m->wk, m->r, y[1], y[2], theta, a.rho, a.mu, m->mass * a.g,
                                       &m->guess, &o) != AR_OK)
@@ -370,7 +376,7 @@ int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta
     out->flare_time = NAN;
     out->max_decel_steps = -INFINITY;
     m.t = t; m.wk = wk; m.r = r; m.s = s;
-    m.mass = s->stage_mass + r->m_recovery; /* DescentModel.mass_kg */
+    m.mass = (s->stage_mass + r->m_recovery) * s->mass_factor; /* DescentModel.mass_kg */
     m.guess.v_i = NAN;
     out->total_mass = m.mass;
     S.t = 0.;

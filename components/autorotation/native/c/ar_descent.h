@@ -34,6 +34,8 @@ typedef struct {
     double output_dt;              /* s, > 0: output table spacing; <= 0: no table */
     double t_max;                  /* s after deployment: give up (as simulate_descent's 1e5 s) */
     int table_threads;             /* threads evaluating the output table's rows (<= 1: this one) */
+    double temperature_offset;     /* K: an ISA+dT day on the atmosphere model (0: the model) */
+    double mass_factor;            /* total mass = (stage_mass + recovery mass) x mass_factor */
 } ArScenario;
 
 typedef struct {

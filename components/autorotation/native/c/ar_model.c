@@ -381,6 +381,15 @@ int ar_atmosphere_unchecked(const ArTables *t, ArWork *wk, int model, double h, 
         ? AR_ENUMERIC : AR_OK;
 }
 
+int ar_atmosphere_offset_day(ArWork *wk, double dT, ArAtmosphereOut *o) {
+    const double *in[3];
+    double rho = o->rho, T = o->T, *out[5];
+    if (dT == 0.) return AR_OK; /* Atmosphere.rho_mu_g: the model untouched */
+    in[0] = &rho; in[1] = &T; in[2] = &dT;
+    out[0] = &o->rho; out[1] = &o->T; out[2] = &o->p; out[3] = &o->mu; out[4] = &o->a;
+    return call(arx_offset_day, wk, in, 3, out, 5) ? AR_ENUMERIC : AR_OK;
+}
+
 int ar_atmosphere(const ArTables *t, ArWork *wk, int model, double h, ArAtmosphereOut *o, char *err, size_t n_err) {
     const double *in[2];
     double *out[6];

@@ -108,6 +108,9 @@ int ar_atmosphere(const ArTables *t, ArWork *wk, int model, double h, ArAtmosphe
                   char *err, size_t n_err);
 /* the same without the range check (Atmosphere.rho_mu_g(check=False): the end rows are extrapolated) */
 int ar_atmosphere_unchecked(const ArTables *t, ArWork *wk, int model, double h, ArAtmosphereOut *out);
+/* an ISA+dT day in place on a lookup's result (pressure and g kept; rho, T, p, mu, a at T + dT):
+ * atmosphere.temperature_offset, a no-op for dT = 0 */
+int ar_atmosphere_offset_day(ArWork *wk, double dT, ArAtmosphereOut *o);
 double ar_atmosphere_h_min(int model);
 double ar_atmosphere_h_max(int model);
 

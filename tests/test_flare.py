@@ -138,6 +138,19 @@ def test_flare_rates_match_the_descent_model():
     assert max(dyn.atmosphere_error()) < 1e-5  # linear rho, mu, g over the last 20 m
 
 
+def test_flare_dynamics_use_the_scenarios_hot_day_and_mass():
+    """The optimal control problem sees the scenario's ISA+dT air and dispersed mass, as the descent."""
+    from dataclasses import replace
+    sc = replace(SCENARIO, temperature_offset_K=15.0, mass_factor=1.05)
+    dyn, nominal = fl.flare_dynamics(DESIGN, sc, 20.0, 0.05), fl.flare_dynamics(DESIGN, SCENARIO, 20.0, 0.05)
+    m = DescentModel(DESIGN.geometry(), sc)
+    rho0 = dyn.rho_mu_g_ends[0][0]
+    assert rho0 == pytest.approx(float(m.atmosphere.rho_mu_g(0.0, temperature_offset_K=15.0)[0]), rel=1e-12)
+    assert rho0 < 0.96 * nominal.rho_mu_g_ends[0][0]   # rho T/(T + 15 K): about 5 % thinner
+    assert dyn.mass_kg == pytest.approx(1.05 * nominal.mass_kg, rel=1e-12)
+    assert max(dyn.atmosphere_error()) < 1e-5
+
+
 def test_momentum_inflow_residual_vanishes_at_the_numpy_fixed_point():
     """Momentum inflow: v_i is an NLP variable with the fixed-point residual as a constraint; at
     the numpy solver's v_i the symbolic residual is ~0 (B-spline polar, smoothing apart)."""

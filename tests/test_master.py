@@ -63,6 +63,20 @@ def test_default_tolerance_matches_the_fast_path_within_half_a_percent(adaptive,
         assert rel(s[k], ref[k]) < 0.005, k
 
 
+def test_off_standard_day_and_mass_factor_pass_through_the_fmus():
+    """Scenario.temperature_offset_K / mass_factor reach atmosphere.fmu (temperature_offset) and
+    body.fmu (mass_factor): the co-simulation follows simulate_descent, which they move by far more
+    than the master's tolerance."""
+    sc = Scenario(atmosphere="isa", temperature_offset_K=15.0, mass_factor=1.05)
+    s = simulate_cosim(GA, sc).summary
+    ref = simulate_descent(GA, sc, rtol=1e-8).summary
+    nominal = simulate_descent(GA, Scenario(atmosphere="isa"), rtol=1e-8).summary
+    for k in ("touchdown_speed_m_s", "touchdown_time_s", "total_mass_kg"):
+        assert rel(s[k], ref[k]) < 0.005, k
+    assert rel(ref["touchdown_time_s"], nominal["touchdown_time_s"]) > 0.02
+    assert s["total_mass_kg"] == pytest.approx(1.05 * nominal["total_mass_kg"], rel=1e-12)
+
+
 @pytest.mark.parametrize("case", list(SCENARIOS))
 def test_far_fewer_communication_steps_than_fixed_001(adaptive, case):
     # (wall time is measured by build_tools/benchmark_cosim.py, not asserted here)

@@ -171,6 +171,10 @@ def pythonfmu_run(tmp_path_factory):
     return out, json.loads(line[len("RESULT "):])
 
 
+# variables the native FMUs added to the released (pythonfmu) interface, never renamed ones
+ADDED_VARIABLES = {"rotor": {"landed"}, "atmosphere": {"temperature_offset"}, "body": {"mass_factor"}}
+
+
 @pytest.mark.parametrize("name", COMPONENTS)
 def test_the_interface_of_the_pythonfmu_fmus_is_kept(pythonfmu_run, name):
     """Every variable of the old FMU exists with the same value reference, type, causality,
@@ -186,7 +190,7 @@ def test_the_interface_of_the_pythonfmu_fmus_is_kept(pythonfmu_run, name):
             assert (float(v.start) == float(o.start)) if v.type == "Real" else (v.start == o.start), n
         else:
             assert v.initial == "calculated" and v.causality == "output", n
-    assert set(new) - set(old) == ({"landed"} if name == "rotor" else set())
+    assert set(new) - set(old) == ADDED_VARIABLES[name]
 
 
 def test_descent_through_native_fmus_equals_the_pythonfmu_fmus(pythonfmu_run):
@@ -207,6 +211,8 @@ def test_descent_through_native_fmus_equals_the_pythonfmu_fmus(pythonfmu_run):
 @pytest.mark.parametrize("name, parameter, value", [
     ("rotor", "radius", -1.0), ("rotor", "n_sections", 1001), ("rotor", "nb", 65), ("rotor", "inflow", "vortex"),
     ("rotor", "dt_internal", math.inf), ("body", "stage_length", 0.0), ("atmosphere", "model", "mars"),
+    ("atmosphere", "temperature_offset", 150.0), ("atmosphere", "temperature_offset", math.nan),
+    ("body", "mass_factor", 0.0),
 ])
 def test_invalid_parameter_is_fmi_error_naming_it_even_with_logging_off(native, fmi, name, parameter, value):
     s = native(name, fmi, logging_on=False, **{parameter: value})
@@ -215,7 +221,7 @@ def test_invalid_parameter_is_fmi_error_naming_it_even_with_logging_off(native, 
     assert s.errors() and parameter in s.errors()[0], s.messages
     # the instance is not dead: fix the parameter, initialise, step
     good = {"radius": 1.9213, "n_sections": 20, "nb": 4, "inflow": "paper", "dt_internal": 0.05,
-            "stage_length": 3.0, "model": "thesis"}[parameter]
+            "stage_length": 3.0, "model": "thesis", "temperature_offset": 15.0, "mass_factor": 1.05}[parameter]
     s.set(**{parameter: good})
     s.fmu.exitInitializationMode()
     s.step(0.1)

@@ -161,6 +161,10 @@ def parameter_values(design: Design, scenario: Scenario, variables: dict, intern
         ("rotor", ("omega0",), 0.0, False, None),
         ("rotor", ("t_deploy",), 1e300 if by_input else float(sc.t_deploy_s), not by_input, None),
         ("atmosphere", ("model", "atmosphere"), sc.atmosphere, sc.atmosphere != "thesis", MODELS),
+        # dispersion options: required when on (an FMU without them fails loudly)
+        ("atmosphere", ("temperature_offset",), float(sc.temperature_offset_K), sc.temperature_offset_K != 0.0,
+         None),
+        ("body", ("mass_factor",), float(sc.mass_factor), sc.mass_factor != 1.0, None),
         ("body", ("h0",), float(sc.h0_m), True, None),
         ("body", ("v0",), float(sc.v0_m_s), False, None),
         ("body", ("stage_mass", "m_stage"), float(st.mass_kg), False, None),
@@ -273,7 +277,7 @@ class CoSimulation:
         geometry = self.design.geometry()
         self.m_recovery = const.get("m_recovery", float(geometry.recovery_mass_kg))
         self.inertia_kg_m2 = const.get("I_rotor", float(geometry.inertia_kg_m2))
-        self.mass_kg = self.scenario.stage.mass_kg + self.m_recovery
+        self.mass_kg = (self.scenario.stage.mass_kg + self.m_recovery) * self.scenario.mass_factor
         self.link.bind(self.mass_kg, self.m_recovery)
         if self.scenario.flare_height_m is not None and not self.comp["rotor"].has("theta"):
             raise ValueError("rotor.fmu has no input 'theta': the flare cannot be commanded")

@@ -79,6 +79,8 @@ def variables(component: str) -> list[Var]:
             _o("g", 6, g, "gravitational acceleration, universal gravitation [m/s2]", "m/s2", deps=deps),
             _o("speed_of_sound", 7, float(air.speed_of_sound), "speed of sound sqrt(gamma R T) [m/s]", "m/s",
                deps=deps),
+            _p("temperature_offset", 8, "Real", 0.0, "off-standard day ISA+dT: the model's temperature + dT at "
+                                                    "its own pressure, rho T/(T + dT) (-100..100) [K]", "K"),
         ]
     if component == "rotor":
         geometry = RotorGeometry.create(4, 1.9213, 0.0926, 0.1, 20)
@@ -147,8 +149,10 @@ def variables(component: str) -> list[Var]:
             _o("g_load", 16, -g / 9.80665, "a_v / 9.80665 [1]", deps=air_in),
             _o("stage_drag", 17, 0.0, "stage drag 1/2 rho Cd A v|v|, upward when descending (eq. 14) [N]", "N",
                deps=("rho",)),
-            _o("mass", 18, mass, "total mass stage_mass + m_recovery [kg]", "kg", deps=("m_recovery",)),
+            _o("mass", 18, mass, "total mass (stage_mass + m_recovery) mass_factor [kg]", "kg", deps=("m_recovery",)),
             _o("weight", 19, mass * g, "total weight mass g [N]", "N", deps=("g", "m_recovery")),
+            _p("mass_factor", 20, "Real", 1.0, "dispersion of the total mass: mass = (stage_mass + m_recovery) "
+                                              "x mass_factor (0.1..10) [1]"),
         ]
     raise ValueError(f"unknown component {component!r}")
 

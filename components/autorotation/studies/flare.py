@@ -157,7 +157,8 @@ class FlareDynamics:
         self.smooth_width = smooth_width
         atm = self.model.atmosphere
         self.h_top = float(h_top)
-        self.rho_mu_g_ends = [tuple(float(a) for a in atm.rho_mu_g(np.array(hh)))
+        dT = self.model.temperature_offset_K  # the scenario's ISA+dT day, as the descent's
+        self.rho_mu_g_ends = [tuple(float(a) for a in atm.rho_mu_g(np.array(hh), temperature_offset_K=dT))
                               for hh in (0.0, self.h_top)]
         m = float(self.model.mass_kg)
         inertia = float(self.model.rotor.inertia)
@@ -216,7 +217,7 @@ class FlareDynamics:
         """Largest relative error of the linear rho, mu, g against the atmosphere model on
         [0, h_top]: (rho, mu, g)."""
         h = np.linspace(0.0, self.h_top, n)
-        exact = self.model.atmosphere.rho_mu_g(h)
+        exact = self.model.atmosphere.rho_mu_g(h, temperature_offset_K=self.model.temperature_offset_K)
         lin = self.atmosphere_sym(h)
         return tuple(float(np.max(np.abs(np.asarray(b) / np.asarray(a) - 1.0)))
                      for a, b in zip(exact, lin))

@@ -2,10 +2,12 @@
  *
  * As autorotation/fmi/slaves/atmosphere_fmu.py: the outputs are the kernel's atmosphere ('thesis'
  * table or 'isa') at the current input h (direct feedthrough); doStep only checks h (outside the
- * model's range or not finite: fmi2Discard naming h, the outputs keep their last valid values). */
+ * model's range or not finite: fmi2Discard naming h, the outputs keep their last valid values).
+ * Parameter temperature_offset: an ISA+dT day on the model (atmosphere.temperature_offset). */
 #include "fmu_core.h"
 #include "fmu_model.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -19,6 +21,10 @@ static int parameters(FmuInstance *fi, char *err, size_t n_err) {
         snprintf(err, n_err, "parameter model must be 'thesis' or 'isa', got '%s'", model);
         return AR_EINPUT;
     }
+    if (!isfinite(V(temperature_offset)) || fabs(V(temperature_offset)) > 100.) {
+        snprintf(err, n_err, "parameter temperature_offset must lie in [-100, 100] K, got %g", V(temperature_offset));
+        return AR_EINPUT;
+    }
     return AR_OK;
 }
 
@@ -30,7 +36,7 @@ static int evaluate(FmuInstance *fi, ArAtmosphereOut *o, char *err, size_t n_err
         snprintf(err, n_err, "input h rejected: %s", msg);
         return AR_EINPUT;
     }
-    return AR_OK;
+    return ar_atmosphere_offset_day(&fi->work, V(temperature_offset), o);
 }
 
 static int outputs(FmuInstance *fi, char *err, size_t n_err) {

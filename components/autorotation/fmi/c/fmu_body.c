@@ -1,7 +1,8 @@
 /* body.fmu: the stage in vertical flight, states h and v (model of the shared FMI layer, fmu_core.h).
  *
  * As autorotation/fmi/slaves/body_fmu.py: dh/dt = -v, dv/dt = -a_v with a_v and the stage drag from
- * the kernel (ar_body, eqs. 14 and 16), m = stage_mass + m_recovery, the inputs held over the step;
+ * the kernel (ar_body, eqs. 14 and 16), m = (stage_mass + m_recovery) mass_factor, the inputs held
+ * over the step;
  * classical RK4 in equal substeps of at most dt_internal.  Touchdown: when h would cross 0 inside a
  * substep, the crossing is located on that RK4 substep (Brent's method, as scipy's brentq, on h(s)
  * of one RK4 step of length s, xtol 1e-13), h is clamped to 0, touchdown_speed and touchdown_time
@@ -26,6 +27,10 @@ static int parameters(FmuInstance *fi, char *err, size_t n_err) {
             snprintf(err, n_err, "parameter %s must be finite and > 0, got %g", positive[k].name, x);
             return AR_EINPUT;
         }
+    }
+    if (!isfinite(V(mass_factor)) || V(mass_factor) < 0.1 || V(mass_factor) > 10.) {
+        snprintf(err, n_err, "parameter mass_factor must lie in [0.1, 10], got %g", V(mass_factor));
+        return AR_EINPUT;
     }
     if (!isfinite(V(v0))) { snprintf(err, n_err, "parameter v0 must be finite, got %g", V(v0)); return AR_EINPUT; }
     fi->drag_area = ar_stage_drag_area(&fi->work, V(stage_length), V(stage_diameter));
@@ -61,7 +66,7 @@ static int check_inputs(FmuInstance *fi, char *err, size_t n_err) {
     return AR_OK;
 }
 
-static double mass(FmuInstance *fi) { return V(stage_mass) + V(m_recovery); }
+static double mass(FmuInstance *fi) { return (V(stage_mass) + V(m_recovery)) * V(mass_factor); }
 
 static int outputs(FmuInstance *fi, char *err, size_t n_err) {
     double drag = 0., a_v = 0., m;

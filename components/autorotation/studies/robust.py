@@ -168,9 +168,10 @@ def design_of(d, dtheta_deg: float = 0.0) -> Design:
 # --------------------------------------------------------------------------------------------
 # Monte Carlo dispersion
 # --------------------------------------------------------------------------------------------
-def descend(design: dict, scenario: Scenario, dtheta_deg: float = 0.0, rtol: float = 1e-4) -> dict:
-    """One descent (``simulate_descent``) reduced to the dispersion's figures."""
-    r = simulate_descent(design_of(design, dtheta_deg), scenario, rtol=rtol, output_dt=1.0)
+def descend(design: dict, scenario: Scenario, dtheta_deg: float = 0.0, rtol: float = 1e-4,
+            backend: str = "auto") -> dict:
+    """One descent (``simulate_descent``, compiled path by default) reduced to the dispersion's figures."""
+    r = simulate_descent(design_of(design, dtheta_deg), scenario, rtol=rtol, output_dt=1.0, backend=backend)
     s = r.summary
     sf = float(r.table["stalled_fraction"][-1])
     return dict(touchdown_speed_m_s=s["touchdown_speed_m_s"], touchdown_time_s=s["touchdown_time_s"],
@@ -185,11 +186,12 @@ _FIELDS = ("touchdown_speed_m_s", "touchdown_time_s", "omega_touchdown_rad_s", "
 
 def dispersion_task(chunk: dict) -> dict:
     """A chunk of the Monte Carlo: every design of ``chunk["designs"]`` through every sample of
-    ``chunk["samples"]`` (same uncertainties for every design: common random numbers).  Returns
+    ``chunk["samples"]`` (same uncertainties for every design: common random numbers; optional
+    ``chunk["backend"]``, as ``simulate_descent``'s).  Returns
     arrays of shape (n_designs, n_samples) per field, ``stalled`` (bool) and ``failed`` (bool: the
     simulation raised; its fields are nan)."""
     designs, samples = chunk["designs"], chunk["samples"]
-    base, rtol = chunk.get("base", Scenario()), chunk.get("rtol", 1e-4)
+    base, rtol, backend = chunk.get("base", Scenario()), chunk.get("rtol", 1e-4), chunk.get("backend", "auto")
     m = len(samples["dtheta_deg"])
     out = {k: np.full((len(designs), m), np.nan) for k in _FIELDS}
     failed = np.zeros((len(designs), m), dtype=bool)
@@ -198,7 +200,7 @@ def dispersion_task(chunk: dict) -> dict:
         sc = scenario_of(base, samples, j)
         for i, d in enumerate(designs):
             try:
-                r = descend(d, sc, samples["dtheta_deg"][j], rtol)
+                r = descend(d, sc, samples["dtheta_deg"][j], rtol, backend)
             except (ValueError, RuntimeError):
                 failed[i, j] = True
                 continue

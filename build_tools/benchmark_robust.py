@@ -1,0 +1,73 @@
+"""Speed of the robust-design study's two workloads, numpy path against the compiled path side by side.
+
+    python build_tools/benchmark_robust.py [--samples 200] [--mc 10000] [--workers 2]
+
+* Monte Carlo descents (``robust.dispersion_task``: one ``simulate_descent`` per sample of the
+  uncertainty model -- pitch offset, thesis/ISA atmosphere, ISA+dT, mass factor, deployment time):
+  ``--samples`` of them in this process with ``backend="numpy"`` and with the compiled kernel
+  (ratio), then ``--mc`` of them (table 1 design) on the sweep executor with ``--workers``
+  processes, the figure of the issue's target (10,000 descents <= 60 s on 2 cores).
+* The robust objective (``RobustEvaluator``): one generation-sized call (64 designs x 68 training
+  points, one ``simulate_batch`` per training scenario), compiled path; x 17 calls (the initial
+  population and 16 generations of the full-size study) it estimates the optimisation's wall time
+  (target <= 5 min; the notebook measures the real one).
+
+The machine's load average is printed next to the figures: on a shared machine they move with it.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import time
+import numpy as np
+
+from autorotation.studies import robust as rb
+
+TABLE1 = dict(nb=4, radius_m=1.9213, chord_m=0.0926, theta_deg=-2.8123)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--samples", type=int, default=200, help="in-process descents per path (ratio)")
+    ap.add_argument("--mc", type=int, default=10000, help="Monte Carlo descents on the executor")
+    ap.add_argument("--workers", type=int, default=2, help="worker processes of the Monte Carlo")
+    args = ap.parse_args(argv)
+    print(f"load average {os.getloadavg()[0]:.2f} (2 cores)")
+    u = rb.Uncertainty()
+    s = u.sample(args.samples, seed=7)
+    chunk = dict(designs=[TABLE1], samples=s)
+    warm = dict(designs=[TABLE1], samples={k: v[:1] for k, v in s.items()})
+    rb.dispersion_task(warm)  # the kernel's first use in this process: its build check and table load
+    rb.dispersion_task(dict(warm, backend="numpy"))
+    t = time.perf_counter()
+    fast = rb.dispersion_task(chunk)
+    t_fast = time.perf_counter() - t
+    t = time.perf_counter()
+    ref = rb.dispersion_task(dict(chunk, backend="numpy"))
+    t_np = time.perf_counter() - t
+    dv = np.nanmax(np.abs(fast["touchdown_speed_m_s"] / ref["touchdown_speed_m_s"] - 1))
+    print(f"| workload | numpy | compiled | ratio |\n| --- | --- | --- | --- |")
+    print(f"| {args.samples} Monte Carlo descents, one process | {t_np:.2f} s ({1e3 * t_np / args.samples:.1f} ms each) "
+          f"| {t_fast:.2f} s ({1e3 * t_fast / args.samples:.2f} ms each) | {t_np / t_fast:.0f}x |")
+    print(f"(largest touchdown-speed difference between the paths at rtol 1e-4: {dv:.1e} relative)")
+
+    if args.mc > 0:
+        big = u.sample(args.mc, seed=11)
+        mc = rb.run_dispersion([TABLE1], big, max_workers=args.workers, progress=True, desc="Monte Carlo")
+        print(f"| {args.mc} Monte Carlo descents, {args.workers} processes | | {mc['wall_s']:.1f} s "
+              f"({1e4 * mc['wall_s'] / args.mc:.1f} s per 10,000; target 60 s) | |")
+
+    ev = rb.RobustEvaluator(u)
+    rng = np.random.default_rng(3)
+    x = np.vstack([rng.integers(2, 6, 64), rng.uniform(1.0, 3.0, 64), rng.uniform(0.05, 0.15, 64),
+                   rng.uniform(-6.0, -2.0, 64)])
+    t = time.perf_counter()
+    ev(x)
+    t_gen = time.perf_counter() - t
+    print(f"| robust objective, 64 designs x {ev.n_points} points ({ev.n_simulations} descents), one process "
+          f"| | {t_gen:.1f} s; x 17 calls = {17 * t_gen:.0f} s (target 300 s) | |")
+    print(f"load average at the end {os.getloadavg()[0]:.2f}")
+
+
+if __name__ == "__main__":
+    main()

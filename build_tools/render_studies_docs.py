@@ -8,8 +8,8 @@
 The numbers of docs/studies.md are never typed: they come from ``docs/results/<study>.json``, the
 report part (``results["report"]``: the paper's numbers beside ours and the verdicts) of a
 full-size run's results JSON with its parameters and meta.  ``--from DIR`` first copies them from a
-``run_studies.py`` output folder (every study must have run with its default, full-size
-parameters).  The blocks between ``<!-- BEGIN GENERATED: key -->`` and ``<!-- END GENERATED: key -->``
+``run_studies.py`` output folder (the studies it holds; each must have run with its default,
+full-size parameters).  The blocks between ``<!-- BEGIN GENERATED: key -->`` and ``<!-- END GENERATED: key -->``
 are replaced: ``parameters`` (every notebook's parameters cell), ``summary`` (verdict counts and
 wall times), ``<study>`` (numbers and verdicts).  tests/test_studies.py checks that the docs match
 the committed JSON, that the JSON comes from default parameters and that its verdicts are the ones
@@ -44,12 +44,15 @@ def studies():
 
 
 def import_results(src: Path):
-    """Copy the report part of ``src/<study>_results.json`` into docs/results/<study>.json."""
+    """Copy the report part of ``src/<study>_results.json`` into docs/results/<study>.json (the
+    studies ``src`` holds; the others keep their committed results, e.g. after
+    ``run_studies.py --only robust_design``)."""
     RESULTS.mkdir(parents=True, exist_ok=True)
-    for name in studies():
+    found = [n for n in studies() if (src / f"{n}_results.json").exists()]
+    if not found:
+        raise SystemExit(f"no <study>_results.json in {src}: run build_tools/run_studies.py (full size) first")
+    for name in found:
         p = src / f"{name}_results.json"
-        if not p.exists():
-            raise SystemExit(f"{p} missing: run build_tools/run_studies.py (full size) first")
         doc = json.loads(p.read_text())
         if doc["parameters"].get("quick"):
             raise SystemExit(f"{p} is a quick run; the docs take full-size runs")

@@ -67,6 +67,64 @@ def test_rotor_agrees_with_numpy(design, inflow):
                                atol=1e-9 * float(np.max(sQ)) / float(ref.inertia))
 
 
+INFLOW_OPTIONS = [("johnson", {}), ("johnson", dict(tip_loss=True)),
+                  ("johnson", dict(tip_loss=True, induced_power_factor=1.15)),
+                  ("momentum", dict(tip_loss=True)), ("johnson", dict(ground_effect=True)),
+                  ("momentum", dict(ground_effect=True)), ("paper", dict(ground_effect=True)),
+                  ("johnson", dict(tip_loss=True, induced_power_factor=1.3, ground_effect=True))]
+
+
+@pytest.mark.parametrize("inflow, options", INFLOW_OPTIONS,
+                         ids=lambda v: v if isinstance(v, str) else "-".join(f"{k}={x}" for k, x in v.items()))
+@pytest.mark.parametrize("design", DESIGNS, ids=lambda d: f"nb{d[0]}-R{d[1]}-n{d[4]}")
+def test_inflow_options_agree_with_numpy(design, inflow, options):
+    """Johnson's curve (two-sided bracket), Prandtl's tip-loss area, kappa and the ground effect
+    (rotor heights from the ground, where the factor is held, to 10 m) in the kernel: the same
+    roots as numpy's Rotor to 1e-9 (5 designs x 8 cases x 60 points)."""
+    n = 60
+    pts = operating_points(n)
+    height = RNG.uniform(0.0, 10.0, n) if options.get("ground_effect") else None
+    ref = Rotor(RotorGeometry.create(*design), inflow, **options)
+    p = ref.performance(*pts, height_m=height)
+    c = KERNEL.rotor_performance(KERNEL.rotor(*design, inflow=inflow, **options), *pts, height=height)
+    sT, sQ = _scale(ref, *pts[:5], p["U_P"])
+    rel = lambda a, b, s: np.abs(a - b) / np.maximum(s, 1e-300)
+    assert np.all(np.isfinite(c["thrust"])), "the native rotor failed at some points"
+    assert rel(c["thrust"], p["thrust"], np.maximum(sT, np.abs(p["thrust"]))).max() < 1e-9
+    assert rel(c["torque"], p["torque"], np.maximum(sQ, np.abs(p["torque"]))).max() < 1e-9
+    assert rel(c["v_i"], p["v_i"], np.maximum(np.abs(p["v_i"]), 1e-3)).max() < 1e-9
+    if inflow == "johnson":
+        assert np.any(p["thrust"] < 0) and np.any(p["v_i"] < 0), "the negative-thrust branch is exercised"
+
+
+@pytest.mark.parametrize("inflow, options", INFLOW_OPTIONS[:5] + [("paper", {})])
+def test_dynamic_inflow_rate_agrees_with_numpy(inflow, options):
+    """Rotor.dynamic_inflow_rate (loads at the state v_i and the lag towards the quasi-steady curve)
+    in the kernel, v_i a free state of either sign."""
+    design = DESIGNS[0]
+    n = 200
+    V_c, omega, theta, rho, mu, weight = operating_points(n)
+    v_i = RNG.uniform(-5.0, 15.0, n)
+    height = RNG.uniform(0.0, 10.0, n) if options.get("ground_effect") else None
+    ref = Rotor(RotorGeometry.create(*design), inflow, **options)
+    T, Q, dvi = ref.dynamic_inflow_rate(V_c, v_i, omega, theta, rho, mu, weight, height)
+    cT, cQ, cdvi = KERNEL.rotor_dynamic_inflow(KERNEL.rotor(*design, inflow=inflow, **options), V_c, v_i,
+                                               omega, theta, rho, mu, weight, height)
+    sT, sQ = _scale(ref, V_c, omega, theta, rho, mu, V_c - v_i)
+    assert np.all(np.abs(cT - T) <= 1e-9 * np.maximum(sT, np.abs(T)))
+    assert np.all(np.abs(cQ - Q) <= 1e-9 * np.maximum(sQ, np.abs(Q)))
+    np.testing.assert_allclose(cdvi, dvi, rtol=1e-9, atol=1e-9 * float(np.max(np.abs(dvi))))
+
+
+@pytest.mark.parametrize("inflow, options, word", [
+    ("paper", dict(tip_loss=True), "tip_loss"), ("momentum", dict(induced_power_factor=1.1), "induced_power_factor"),
+    ("johnson", dict(induced_power_factor=2.5), "induced_power_factor"),
+    ("johnson", dict(induced_power_factor=float("nan")), "induced_power_factor")])
+def test_invalid_inflow_option_is_named(inflow, options, word):
+    with pytest.raises(ValueError, match=word):
+        KERNEL.rotor(*DESIGNS[0], inflow=inflow, **options)
+
+
 def test_momentum_inflow_is_thrust_consistent():
     """The native momentum v_i satisfies its own fixed point v_i = v_i(V_c, sqrt(T / (2 rho A)))
     (not only agreement with numpy): descent well above the vortex ring state."""

@@ -61,6 +61,8 @@ def _constants(builder: KernelBuilder, functions) -> str:
         define(f"AR_ATM_{up}_H_MAX", float(atm.h_max_m), "m")
     define("AR_INFLOW_PAPER", 0, "v_h from the weight (eq. 23)")
     define("AR_INFLOW_MOMENTUM", 1, "v_h from the BET thrust")
+    define("AR_INFLOW_JOHNSON", 2, "Johnson's curve, v_h from the BET thrust of either sign")
+    assert _inflow.INFLOW_MODELS == ("paper", "momentum", "johnson")
     define("AR_MOMENTUM_XATOL", float(_inflow.MOMENTUM_XATOL_M_S), "m/s")
     define("AR_MOMENTUM_XRTOL", float(_inflow.MOMENTUM_XRTOL))
     define("AR_MOMENTUM_FLOOR", float(_inflow.MOMENTUM_BRACKET_FLOOR_M_S), "m/s")

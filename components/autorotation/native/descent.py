@@ -49,7 +49,8 @@ class ArScenario(ctypes.Structure):
 
     _fields_ = [("h0", _D), ("v0", _D), ("t_deploy", _D), ("flare", _I), ("h_flare", _D),
                 ("theta_flare", _D), ("atmosphere", _I), ("stage_mass", _D), ("drag_area", _D),
-                ("rtol", _D), ("atol", _D), ("output_dt", _D), ("t_max", _D), ("table_threads", _I)]
+                ("rtol", _D), ("atol", _D), ("output_dt", _D), ("t_max", _D), ("table_threads", _I),
+                ("tip_loss", _I), ("induced_power_factor", _D), ("ground_effect", _I), ("rotor_height", _D)]
 
 
 class ArDescentResult(ctypes.Structure):
@@ -74,7 +75,7 @@ class _Kernel(library.NativeKernel):
         lib.ar_api_descent_batch.argtypes = [ctypes.c_void_p, _I, _P, _P, _P, _P, _D, _I, _I,
                                              ctypes.POINTER(ArScenario), _I, _P]
         lib.ar_api_rotor_performance_warm.argtypes = ([ctypes.c_void_p, ctypes.POINTER(ArRotor), _I]
-                                                      + [_P] * 7 + [ctypes.POINTER(_L)])
+                                                      + [_P] * 8 + [ctypes.POINTER(_L)])
         lib.ar_api_rotor_performance_one.argtypes = [ctypes.c_void_p, ctypes.POINTER(ArRotor)] + [_D] * 6 + [_P]
         self._one = (_D * 8)()
         if (lib.ar_api_sizeof_scenario() != ctypes.sizeof(ArScenario)
@@ -89,11 +90,10 @@ class _Kernel(library.NativeKernel):
             raise ValueError("rotor evaluation failed at this point")
         return tuple(out)
 
-    def rotor_performance_warm(self, rotor, V_c, omega, theta, rho, mu, weight):
+    def rotor_performance_warm(self, rotor, V_c, omega, theta, rho, mu, weight, height=None):
         """Rotor.performance along a sequence of points, the momentum root warm-started from the
         previous point's; returns (dict of arrays, (n_warm, n_cold))."""
-        arrays = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (V_c, omega, theta, rho, mu, weight)))
-        flat = [np.ascontiguousarray(a.ravel()) for a in arrays]
+        _, flat = self._flat(V_c, omega, theta, rho, mu, weight, np.nan if height is None else height)
         out = np.empty((flat[0].size, 8))
         counts = (_L * 2)()
         self.lib.ar_api_rotor_performance_warm(self._ctx, ctypes.byref(rotor), flat[0].size,
@@ -148,7 +148,9 @@ def scenario_struct(sc, rtol, output_dt) -> ArScenario:
                       h_flare=float(sc.flare_height_m) if flare else 0.0, theta_flare=sc.flare_theta_rad,
                       atmosphere=ATMOSPHERE[sc.atmosphere], stage_mass=sc.stage.mass_kg,
                       drag_area=sc.stage.drag_area_m2, rtol=rtol, atol=rtol, output_dt=output_dt,
-                      t_max=T_MAX_S, table_threads=default_threads())
+                      t_max=T_MAX_S, table_threads=default_threads(), tip_loss=int(sc.tip_loss),
+                      induced_power_factor=sc.induced_power_factor, ground_effect=int(sc.ground_effect),
+                      rotor_height=sc.rotor_height_m)
 
 
 def run(design, sc, rtol, output_dt) -> dict:

@@ -19,6 +19,12 @@ Functions (inputs -> outputs, SI units; names are the symbols of the paper):
                     solve (no stall lookup: the same expressions, fewer of them)
 ``arx_hover``        v_h = sqrt(T / (2 rho A)), eq. 23: (T, rho, A) -> v_h
 ``arx_induced``      v_i(V_c, v_h), eq. 24 + vortex ring + climb: (V_c, v_h) -> v_i
+``arx_curve_momentum``, ``arx_curve_johnson``  the quasi-steady inflow curves (inflow.inflow_curve):
+                    (V_c, T, rho, A_eff[, kappa], k_ground) -> v_i
+``arx_tip_loss_weights``  Prandtl's tip loss per section: (U_P, omega, x, dx, R, nb) -> (F x dx, x dx)
+``arx_tip_loss_area``  (A, sum F x dx, sum x dx) -> A_eff of the momentum balance
+``arx_ground_effect``  Cheeseman-Bennett: (z, R) -> v_i(IGE)/v_i(OGE)
+``arx_dynamic_inflow``  (v_i, v_qs, T, rho, A, R) -> d v_i/dt (one-state dynamic inflow)
 ``arx_rotor_derived``  CdR (eq. 21), lambda (eq. 22), d omega/dt (eq. 19):
                     (T, Q, U_P, omega, rho, R, A, I) -> (CdR, lambda, domega_dt)
 ``arx_geometry``     (nb, R, c, r_root, n) -> (dx, A, sigma, m_rot, m_recovery, I_rotor)
@@ -124,6 +130,45 @@ class KernelBuilder:
         return self.ca.Function("arx_induced", [V_c, v_h], [_inflow.induced_velocity(V_c, v_h, CASADI)],
                                 ["V_c", "v_h"], ["v_i"])
 
+    def inflow_curves(self):
+        """The thrust-consistent quasi-steady curves of :func:`autorotation.physics.inflow.inflow_curve`
+        (the fixed-point residual of the inflow root solve, and the paper curve with ground effect):
+        ``arx_curve_momentum`` (V_c, T, rho, A, k_ground) and ``arx_curve_johnson`` (V_c, T, rho, A,
+        kappa, k_ground) -> v_i, A the momentum-balance area."""
+        ca = self.ca
+        V_c, T, rho, A, kappa, kg = self._sym("V_c", "T", "rho", "A", "kappa", "k_ground")
+        return [ca.Function("arx_curve_momentum", [V_c, T, rho, A, kg],
+                            [_inflow.inflow_curve("momentum", V_c, T, rho, A, CASADI, k_ground=kg)],
+                            ["V_c", "T", "rho", "A", "k_ground"], ["v_i"]),
+                ca.Function("arx_curve_johnson", [V_c, T, rho, A, kappa, kg],
+                            [_inflow.inflow_curve("johnson", V_c, T, rho, A, CASADI, kappa, kg)],
+                            ["V_c", "T", "rho", "A", "kappa", "k_ground"], ["v_i"])]
+
+    def tip_loss(self):
+        """Prandtl's tip loss in the momentum balance: ``arx_tip_loss_weights`` per section
+        (U_P, omega, x, dx, R, nb) -> (F x dx, x dx) (summed in C by numpy's pairwise summation) and
+        ``arx_tip_loss_area`` (A, sum F x dx, sum x dx) -> the momentum-balance area."""
+        ca = self.ca
+        U_P, omega, x, dx, R, nb, A, sF, sx = self._sym("U_P", "omega", "x", "dx", "R", "nb", "A",
+                                                        "sum_F_x_dx", "sum_x_dx")
+        w_F, w_x = _inflow.tip_loss_section_weights(U_P, omega, x, dx, R, nb, CASADI)
+        return [ca.Function("arx_tip_loss_weights", [U_P, omega, x, dx, R, nb], [w_F, w_x],
+                            ["U_P", "omega", "x", "dx", "R", "nb"], ["F_x_dx", "x_dx"]),
+                ca.Function("arx_tip_loss_area", [A, sF, sx], [_inflow.tip_loss_area(A, sF, sx, CASADI)],
+                            ["A", "sum_F_x_dx", "sum_x_dx"], ["A_eff"])]
+
+    def ground_effect(self):
+        z, R = self._sym("z", "R")
+        return self.ca.Function("arx_ground_effect", [z, R], [_inflow.ground_effect_factor(z, R, CASADI)],
+                                ["z", "R"], ["k_ground"])
+
+    def dynamic_inflow(self):
+        v_i, v_qs, T, rho, A, R = self._sym("v_i", "v_qs", "T", "rho", "A", "R")
+        return self.ca.Function(
+            "arx_dynamic_inflow", [v_i, v_qs, T, rho, A, R],
+            [_inflow.dynamic_inflow_rate_at_thrust(v_i, v_qs, T, rho, A, R, CASADI)],
+            ["v_i", "v_qs", "T", "rho", "A", "R"], ["dvi_dt"])
+
     def rotor_derived(self):
         T, Q, U_P, omega, rho, R, A, I = self._sym("T", "Q", "U_P", "omega", "rho", "R", "A", "I")
         return self.ca.Function(
@@ -174,4 +219,5 @@ class KernelBuilder:
         """Every function of the kernel, in a fixed order (the generated file is byte-stable)."""
         return [self.element(), self.element(loads_only=True), self.hover(), self.induced(),
                 self.rotor_derived(), self.geometry(),
-                self.stage(), self.body(), self.atmosphere("thesis"), self.atmosphere("isa")]
+                self.stage(), self.body(), self.atmosphere("thesis"), self.atmosphere("isa"),
+                *self.inflow_curves(), *self.tip_loss(), self.ground_effect(), self.dynamic_inflow()]

@@ -79,12 +79,13 @@ class ArRotor(ctypes.Structure):
     _fields_ = [("nb", ctypes.c_double), ("radius", ctypes.c_double), ("chord", ctypes.c_double),
                 ("root_cutout", ctypes.c_double), ("n_sections", ctypes.c_int), ("inflow", ctypes.c_int),
                 ("dx", ctypes.c_double), ("area", ctypes.c_double), ("sigma", ctypes.c_double),
-                ("m_rot", ctypes.c_double), ("m_recovery", ctypes.c_double), ("inertia", ctypes.c_double)]
+                ("m_rot", ctypes.c_double), ("m_recovery", ctypes.c_double), ("inertia", ctypes.c_double),
+                ("kappa", ctypes.c_double), ("tip_loss", ctypes.c_int), ("ground_effect", ctypes.c_int)]
 
 
 _D = ctypes.c_double
 _P = ctypes.POINTER(ctypes.c_double)
-INFLOW = {"paper": 0, "momentum": 1}
+INFLOW = {"paper": 0, "momentum": 1, "johnson": 2}  # AR_INFLOW_*, the order of inflow.INFLOW_MODELS
 ATMOSPHERE = {"thesis": 0, "isa": 1}
 PERFORMANCE_KEYS = ("thrust", "torque", "v_i", "U_P", "CdR", "lambda_axial", "stalled_fraction", "domega_dt")
 ATMOSPHERE_KEYS = ("rho", "temperature", "pressure", "mu", "speed_of_sound", "g")
@@ -105,7 +106,10 @@ class NativeKernel:
         lib.ar_context_free.argtypes = [ctypes.c_void_p]
         lib.ar_api_rotor_init.argtypes = [ctypes.c_void_p, ctypes.POINTER(ArRotor), _D, _D, _D, _D,
                                           ctypes.c_int, ctypes.c_int, ctypes.c_char_p, ctypes.c_size_t]
-        lib.ar_api_rotor_performance.argtypes = [ctypes.c_void_p, ctypes.POINTER(ArRotor), ctypes.c_int] + [_P] * 7
+        lib.ar_api_rotor_performance.argtypes = [ctypes.c_void_p, ctypes.POINTER(ArRotor), ctypes.c_int] + [_P] * 8
+        lib.ar_api_rotor_set_options.argtypes = [ctypes.POINTER(ArRotor), ctypes.c_int, _D, ctypes.c_int,
+                                                 ctypes.c_char_p, ctypes.c_size_t]
+        lib.ar_api_rotor_dynamic_inflow.argtypes = [ctypes.c_void_p, ctypes.POINTER(ArRotor), ctypes.c_int] + [_P] * 9
         lib.ar_api_atmosphere.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int, _P, _P]
         lib.ar_api_stage_drag_area.restype = _D
         lib.ar_api_stage_drag_area.argtypes = [ctypes.c_void_p, _D, _D]
@@ -122,24 +126,43 @@ class NativeKernel:
         if ctx:
             self.lib.ar_context_free(ctx)
 
-    def rotor(self, nb, radius_m, chord_m, root_cutout_m=0.1, n_sections=20, inflow="paper") -> ArRotor:
-        """An ``ArRotor`` validated by the C code; ValueError with its message if invalid."""
+    def rotor(self, nb, radius_m, chord_m, root_cutout_m=0.1, n_sections=20, inflow="paper",
+              tip_loss=False, induced_power_factor=1.0, ground_effect=False) -> ArRotor:
+        """An ``ArRotor`` validated by the C code (with the inflow options of
+        :class:`~autorotation.physics.rotor.Rotor`); ValueError with its message if invalid."""
         r = ArRotor()
         err = ctypes.create_string_buffer(512)
+        if inflow not in INFLOW:
+            raise ValueError(f"inflow model must be one of {tuple(INFLOW)}, got {inflow!r}")
         if self.lib.ar_api_rotor_init(self._ctx, ctypes.byref(r), float(nb), float(radius_m), float(chord_m),
                                       float(root_cutout_m), int(n_sections), INFLOW[inflow], err, 512):
             raise ValueError(err.value.decode())
+        if self.lib.ar_api_rotor_set_options(ctypes.byref(r), int(bool(tip_loss)), float(induced_power_factor),
+                                             int(bool(ground_effect)), err, 512):
+            raise ValueError(err.value.decode())
         return r
 
-    def rotor_performance(self, rotor: ArRotor, V_c, omega, theta, rho, mu, weight) -> dict:
-        """Rotor.performance's scalar outputs at the (broadcast) operating points, as a dict of arrays."""
-        arrays = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (V_c, omega, theta, rho, mu, weight)))
-        shape = arrays[0].shape
-        flat = [np.ascontiguousarray(a.ravel()) for a in arrays]
+    @staticmethod
+    def _flat(*arrays):
+        arrays = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in arrays))
+        return arrays[0].shape, [np.ascontiguousarray(a.ravel()) for a in arrays]
+
+    def rotor_performance(self, rotor: ArRotor, V_c, omega, theta, rho, mu, weight, height=None) -> dict:
+        """Rotor.performance's scalar outputs at the (broadcast) operating points, as a dict of arrays
+        (``height``: the rotor's height above the ground in m for the ground effect, None: none)."""
+        shape, flat = self._flat(V_c, omega, theta, rho, mu, weight, np.nan if height is None else height)
         out = np.empty((flat[0].size, 8))
         self.lib.ar_api_rotor_performance(self._ctx, ctypes.byref(rotor), flat[0].size,
                                           *(_ptr(a) for a in flat), _ptr(out))
         return {k: out[:, i].reshape(shape) for i, k in enumerate(PERFORMANCE_KEYS)}
+
+    def rotor_dynamic_inflow(self, rotor: ArRotor, V_c, v_i, omega, theta, rho, mu, weight, height=None):
+        """Rotor.dynamic_inflow_rate at the (broadcast) points: (T N, Q N m, d v_i/dt m/s^2) arrays."""
+        shape, flat = self._flat(V_c, v_i, omega, theta, rho, mu, weight, np.nan if height is None else height)
+        out = np.empty((flat[0].size, 3))
+        self.lib.ar_api_rotor_dynamic_inflow(self._ctx, ctypes.byref(rotor), flat[0].size,
+                                             *(_ptr(a) for a in flat), _ptr(out))
+        return tuple(out[:, i].reshape(shape) for i in range(3))
 
     def atmosphere(self, model, h) -> dict:
         h = np.ascontiguousarray(np.asarray(h, dtype=float).ravel())

@@ -247,6 +247,22 @@ def prandtl_tip_loss(U_P, U, x, radius_m, nb, xp=NUMPY):
     return (2.0 / math.pi) * xp.arccos(xp.exp(-xp.minimum(f, 700.0)))
 
 
+def tip_loss_section_weights(U_P, omega, x, dx, radius_m, nb, xp=NUMPY):
+    """The per-section terms of :func:`tip_loss_area_fraction`: (F x dx, x dx) in m^2, F Prandtl's
+    tip-loss function at the section (:func:`prandtl_tip_loss`, local inflow angle from U_P and
+    U_T = omega x).  Summed over the sections by :func:`tip_loss_area` (the compiled kernel sums
+    them with numpy's pairwise summation, as it does the loads)."""
+    U_T = omega * x
+    F = prandtl_tip_loss(U_P, xp.sqrt(U_P * U_P + U_T * U_T), x, radius_m, nb, xp)
+    return F * x * dx, x * dx
+
+
+def tip_loss_area(disk_area_m2, sum_F_x_dx, sum_x_dx, xp=NUMPY):
+    """Disk area of the momentum balance with tip loss (m^2): A sum(F x dx) / sum(x dx), the
+    fraction floored at 1e-3 (:func:`tip_loss_area_fraction`)."""
+    return disk_area_m2 * xp.maximum(sum_F_x_dx / sum_x_dx, 1e-3)
+
+
 def tip_loss_area_fraction(U_P, omega, x, dx, radius_m, nb, xp=NUMPY):
     """Tip loss in a uniform-inflow momentum balance: the fraction of the disk area that carries
     the momentum flux, the area-weighted mean of Prandtl's F over the blade sections,
@@ -260,9 +276,8 @@ def tip_loss_area_fraction(U_P, omega, x, dx, radius_m, nb, xp=NUMPY):
     directly: at low tip-speed ratio (a rotor spinning up) F is small over the whole blade and a
     lift reduction would be unphysical; in the momentum balance it only raises the small v_i.
     Per-section inputs broadcast as in :func:`autorotation.physics.rotor.blade_element_loads`."""
-    U_T = omega * x
-    F = prandtl_tip_loss(U_P, xp.sqrt(U_P * U_P + U_T * U_T), x, radius_m, nb, xp)
-    return xp.maximum(xp.sum_sections(F * x * dx) / xp.sum_sections(x * dx), 1e-3)
+    w_F, w_x = tip_loss_section_weights(U_P, omega, x, dx, radius_m, nb, xp)
+    return tip_loss_area(1.0, xp.sum_sections(w_F), xp.sum_sections(w_x), xp)
 
 
 GROUND_EFFECT_MIN_Z_OVER_R = 0.5  # Cheeseman & Bennett's image model holds down to z/R ~ 0.5
@@ -300,6 +315,28 @@ def dynamic_inflow_rate(v_i, v_qs, v_h, radius_m, xp=NUMPY):
     """d v_i / dt = (v_qs - v_i) / tau (m/s^2): the induced velocity lags the quasi-steady value
     v_qs of the inflow model at the current thrust (:func:`dynamic_inflow_time_constant`)."""
     return (v_qs - v_i) / dynamic_inflow_time_constant(v_h, radius_m, xp)
+
+
+def dynamic_inflow_rate_at_thrust(v_i, v_qs, thrust_N, rho_kg_m3, disk_area_m2, radius_m, xp=NUMPY):
+    """:func:`dynamic_inflow_rate` with v_h = sqrt(|T| / (2 rho A)) from the current thrust T (N)
+    and the geometric disk area A (m^2)."""
+    vh = hover_induced_velocity(xp.abs(thrust_N), rho_kg_m3, disk_area_m2, xp)
+    return dynamic_inflow_rate(v_i, v_qs, vh, radius_m, xp)
+
+
+def inflow_curve(model, V_c, load_N, rho_kg_m3, area_m2, xp=NUMPY, kappa=1.0, k_ground=None):
+    """The quasi-steady induced velocity v_i (m/s) of inflow model ``model`` at the load
+    ``load_N`` (N: the weight for ``paper``, the BET thrust for the thrust-consistent models, whose
+    v_i is the fixed point of this curve): ``johnson`` (:func:`johnson_induced_velocity`, kappa its
+    induced-power factor, either sign of T), else the momentum curve (:func:`induced_velocity` at
+    v_h = :func:`hover_induced_velocity`, 0 for T <= 0); ``area_m2`` the momentum-balance area
+    (A, or :func:`tip_loss_area`), ``k_ground`` the ground-effect factor
+    (:func:`ground_effect_factor`; None: 1)."""
+    if model == "johnson":
+        v = johnson_induced_velocity(V_c, load_N, rho_kg_m3, area_m2, xp, kappa)
+    else:
+        v = induced_velocity(V_c, hover_induced_velocity(load_N, rho_kg_m3, area_m2, xp), xp)
+    return v if k_ground is None else k_ground * v
 
 def check_inflow_model(model: str) -> str:
     if model not in INFLOW_MODELS:

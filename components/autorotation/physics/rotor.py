@@ -256,13 +256,9 @@ class Rotor:
         ``momentum`` from T (v_h = 0 for T <= 0), ``johnson`` from T of either sign; ``area_m2``
         the momentum-balance area (A, or A times the tip-loss fraction), ``k_ground`` the
         ground-effect factor (None: 1).  The thrust-consistent v_i is its fixed point."""
-        if self.inflow_model == "johnson":
-            v = inflow.johnson_induced_velocity(V_c, thrust_N, rho, area_m2,
-                                                kappa=self.induced_power_factor)
-        else:
-            load = weight_N if self.inflow_model == "paper" else thrust_N
-            v = inflow.induced_velocity(V_c, inflow.hover_induced_velocity(load, rho, area_m2))
-        return v if k_ground is None else k_ground * v
+        load = weight_N if self.inflow_model == "paper" else thrust_N
+        return inflow.inflow_curve(self.inflow_model, V_c, load, rho, area_m2,
+                                   kappa=self.induced_power_factor, k_ground=k_ground)
 
     def momentum_area(self, U_P, omega):
         """Disk area of the momentum balance (m^2): A, or A times Prandtl's area-weighted F."""
@@ -280,8 +276,8 @@ class Rotor:
         T, Q = self.thrust_torque(U_P, omega, theta, rho, mu)
         v_qs = self.inflow_curve(V_c, T, rho, weight_N, self.momentum_area(U_P, omega),
                                  self._ground_factor(height_m))
-        vh = inflow.hover_induced_velocity(np.abs(T), rho, self.disk_area)
-        return T, Q, inflow.dynamic_inflow_rate(v_i, v_qs, vh, self.radius)
+        return T, Q, inflow.dynamic_inflow_rate_at_thrust(v_i, v_qs, T, rho, self.disk_area,
+                                                          self.radius)
 
     def loads(self, V_c, omega, theta, rho, mu, weight_N, height_m=None):
         """(T N, Q N m, v_i m/s, U_P m/s) at descent speed V_c, rotor speed omega, pitch theta."""

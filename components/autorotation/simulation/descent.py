@@ -253,13 +253,10 @@ BACKENDS = ("auto", "native", "numpy")
 
 
 def _scenario_needs_numpy(sc) -> str | None:
-    """Why the compiled kernel cannot run scenario ``sc`` (None if it can): the inflow options
-    beyond the paper's models (johnson, tip loss, ground effect, dynamic inflow, kappa) and the
-    dispersion options (temperature offset, mass factor) exist in the numpy core only so far."""
-    if sc.inflow not in ("paper", "momentum"):
-        return f"the {sc.inflow!r} inflow"
-    for name, default in (("tip_loss", False), ("ground_effect", False), ("dynamic_inflow", False),
-                          ("induced_power_factor", 1.0), ("temperature_offset_K", 0.0),
+    """Why the compiled kernel cannot run scenario ``sc`` (None if it can): the dynamic inflow and
+    the dispersion options (temperature offset, mass factor) exist in the numpy core only so far
+    (every inflow model, tip loss, kappa and ground effect are in the kernel)."""
+    for name, default in (("dynamic_inflow", False), ("temperature_offset_K", 0.0),
                           ("mass_factor", 1.0)):
         if getattr(sc, name, default) != default:
             return f"{name}={getattr(sc, name)!r}"

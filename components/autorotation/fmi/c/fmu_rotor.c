@@ -69,7 +69,7 @@ static int outputs(FmuInstance *fi, char *err, size_t n_err) {
         return AR_OK;
     }
     if (ar_rotor_performance(&fi->tables, &fi->work, &fi->rotor, V(V_c), V(omega), V(theta), V(rho), V(mu),
-                             V(weight), &o) != AR_OK ||
+                             V(weight), NAN, &o) != AR_OK ||
         !(isfinite(o.thrust) && isfinite(o.torque) && isfinite(o.domega_dt) && isfinite(o.v_i) &&
           isfinite(o.U_P) && isfinite(o.CdR) && isfinite(o.lambda_axial) && isfinite(o.stalled_fraction))) {
         snprintf(err, n_err, "the rotor model has no finite solution at omega = %g rad/s", V(omega));
@@ -88,7 +88,7 @@ static int domega(FmuInstance *fi, double omega, double *rate, char *err, size_t
         return AR_ENUMERIC;
     }
     if (ar_rotor_performance(&fi->tables, &fi->work, &fi->rotor, V(V_c), omega, V(theta), V(rho), V(mu),
-                             V(weight), &o) != AR_OK || !isfinite(o.domega_dt)) {
+                             V(weight), NAN, &o) != AR_OK || !isfinite(o.domega_dt)) {
         snprintf(err, n_err, "the rotor model has no finite solution at omega = %g rad/s; try a smaller step",
                  omega);
         return AR_ENUMERIC;

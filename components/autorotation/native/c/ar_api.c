@@ -21,13 +21,13 @@ void ar_context_free(ArContext *c) {
 
 int ar_api_rotor_performance(ArContext *c, const ArRotor *r, int n, const double *V_c, const double *omega,
                              const double *theta, const double *rho, const double *mu, const double *weight,
-                             double *out) {
+                             const double *height, double *out) {
     int i, k, failed = 0;
     for (i = 0; i < n; ++i) {
         ArRotorOut o;
         double *row = out + 8 * i;
         if (ar_rotor_performance(&c->tables, &c->work, r, V_c[i], omega[i], theta[i], rho[i], mu[i],
-                                 weight[i], &o) != AR_OK) {
+                                 weight[i], height ? height[i] : NAN, &o) != AR_OK) {
             for (k = 0; k < 8; ++k) row[k] = NAN;
             ++failed;
             continue;
@@ -40,7 +40,7 @@ int ar_api_rotor_performance(ArContext *c, const ArRotor *r, int n, const double
 
 int ar_api_rotor_performance_one(ArContext *c, const ArRotor *r, double V_c, double omega, double theta,
                                  double rho, double mu, double weight, double *out) {
-    return ar_api_rotor_performance(c, r, 1, &V_c, &omega, &theta, &rho, &mu, &weight, out);
+    return ar_api_rotor_performance(c, r, 1, &V_c, &omega, &theta, &rho, &mu, &weight, NULL, out);
 }
 
 int ar_api_atmosphere(ArContext *c, int model, int n, const double *h, double *out) {
@@ -63,6 +63,25 @@ int ar_api_rotor_init(ArContext *c, ArRotor *r, double nb, double radius, double
     return ar_rotor_init(r, &c->work, nb, radius, chord, root_cutout, n_sections, inflow, err, n_err);
 }
 
+int ar_api_rotor_set_options(ArRotor *r, int tip_loss, double kappa, int ground_effect, char *err, size_t n_err) {
+    return ar_rotor_set_options(r, tip_loss, kappa, ground_effect, err, n_err);
+}
+
+int ar_api_rotor_dynamic_inflow(ArContext *c, const ArRotor *r, int n, const double *V_c, const double *v_i,
+                                const double *omega, const double *theta, const double *rho, const double *mu,
+                                const double *weight, const double *height, double *out) {
+    int i, failed = 0;
+    for (i = 0; i < n; ++i) {
+        double *row = out + 3 * i;
+        if (ar_rotor_dynamic_inflow(&c->tables, &c->work, r, V_c[i], v_i[i], omega[i], theta[i], rho[i], mu[i],
+                                    weight[i], height ? height[i] : NAN, row, row + 1, row + 2) != AR_OK) {
+            row[0] = row[1] = row[2] = NAN;
+            ++failed;
+        }
+    }
+    return failed;
+}
+
 double ar_api_stage_drag_area(ArContext *c, double length, double diameter) {
     return ar_stage_drag_area(&c->work, length, diameter);
 }
@@ -76,14 +95,15 @@ int ar_api_sizeof_rotor(void) { return (int)sizeof(ArRotor); }
 
 int ar_api_rotor_performance_warm(ArContext *c, const ArRotor *r, int n, const double *V_c, const double *omega,
                                   const double *theta, const double *rho, const double *mu,
-                                  const double *weight, double *out, long *n_warm_cold) {
+                                  const double *weight, const double *height, double *out,
+                                  long *n_warm_cold) {
     ArInflowGuess g = {NAN, 0., 0, 0};
     int i, k, failed = 0;
     for (i = 0; i < n; ++i) {
         ArRotorOut o;
         double *row = out + 8 * i;
         if (ar_rotor_performance_from(&c->tables, &c->work, r, V_c[i], omega[i], theta[i], rho[i], mu[i],
-                                      weight[i], &g, &o) != AR_OK) {
+                                      weight[i], height ? height[i] : NAN, &g, &o) != AR_OK) {
             for (k = 0; k < 8; ++k) row[k] = NAN;
             ++failed;
             g.v_i = NAN;

@@ -19,11 +19,11 @@ ArContext *ar_context_new(const char *dir, char *err, size_t n_err);
 void ar_context_free(ArContext *c);
 
 /* Rotor.performance at n operating points for one design; out is (n, 8): thrust, torque, v_i, U_P,
- * CdR, lambda_axial, stalled_fraction, domega_dt.  Returns the number of points that failed (their
- * rows are NaN). */
+ * CdR, lambda_axial, stalled_fraction, domega_dt; height (m, rotor above the ground, for the ground
+ * effect) may be NULL.  Returns the number of points that failed (their rows are NaN). */
 int ar_api_rotor_performance(ArContext *c, const ArRotor *r, int n, const double *V_c, const double *omega,
                              const double *theta, const double *rho, const double *mu, const double *weight,
-                             double *out);
+                             const double *height, double *out);
 /* the same at one point, the inputs by value (the cheapest call from a foreign caller); out[8] */
 int ar_api_rotor_performance_one(ArContext *c, const ArRotor *r, double V_c, double omega, double theta,
                                  double rho, double mu, double weight, double *out);
@@ -32,6 +32,12 @@ int ar_api_atmosphere(ArContext *c, int model, int n, const double *h, double *o
 /* ar_rotor_init through the context's work area */
 int ar_api_rotor_init(ArContext *c, ArRotor *r, double nb, double radius, double chord, double root_cutout,
                       int n_sections, int inflow, char *err, size_t n_err);
+/* ar_rotor_set_options */
+int ar_api_rotor_set_options(ArRotor *r, int tip_loss, double kappa, int ground_effect, char *err, size_t n_err);
+/* Rotor.dynamic_inflow_rate at n points; out is (n, 3): thrust, torque, d v_i/dt (height may be NULL) */
+int ar_api_rotor_dynamic_inflow(ArContext *c, const ArRotor *r, int n, const double *V_c, const double *v_i,
+                                const double *omega, const double *theta, const double *rho, const double *mu,
+                                const double *weight, const double *height, double *out);
 double ar_api_stage_drag_area(ArContext *c, double length, double diameter);
 void ar_api_body(ArContext *c, double thrust, double rho, double v, double mass, double g, double CdA,
                  double *drag, double *a_v);
@@ -40,7 +46,8 @@ void ar_api_body(ArContext *c, double thrust, double rho, double v, double mass,
  * number of warm and cold solves in n_warm_cold[2] */
 int ar_api_rotor_performance_warm(ArContext *c, const ArRotor *r, int n, const double *V_c, const double *omega,
                                   const double *theta, const double *rho, const double *mu,
-                                  const double *weight, double *out, long *n_warm_cold);
+                                  const double *weight, const double *height, double *out,
+                                  long *n_warm_cold);
 /* one descent (ar_descent_run) with the context's tables and work area */
 int ar_api_descent(ArContext *c, const ArRotor *r, double theta, const ArScenario *s, ArDescentResult *out);
 void ar_api_descent_free(ArDescentResult *out);

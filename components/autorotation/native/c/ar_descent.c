@@ -21,7 +21,7 @@
 typedef struct {
     const ArTables *t;
     ArWork *wk;
-    const ArRotor *r;
+    const ArRotor *r;              /* the caller's rotor with the scenario's inflow options */
     const ArScenario *s;
     double mass, theta;
     int deployed;
@@ -29,6 +29,12 @@ typedef struct {
     long nfev;
     int failed;
 } Model;
+
+/* DescentModel._height: the rotor's height above the ground at stage height h >= 0 (NAN without
+ * the ground-effect option) */
+static double rotor_height(const Model *m, double h) {
+    return m->s->ground_effect ? h + m->s->rotor_height : NAN;
+}
 
 /* DescentModel.rates: (dh/dt, dv/dt, d omega/dt) at y = (h, v, omega) */
 static void rates(Model *m, const double *y, double *f) {
@@ -38,7 +44,7 @@ static void rates(Model *m, const double *y, double *f) {
     if (ar_atmosphere_unchecked(m->t, m->wk, m->s->atmosphere, h, &a) != AR_OK) m->failed = 1;
     if (m->deployed) {
         if (ar_rotor_loads(m->t, m->wk, m->r, y[1], y[2], m->theta, a.rho, a.mu, m->mass * a.g,
-                           &m->guess, &T, &Q, &v_i) != AR_OK)
+                           rotor_height(m, h), &m->guess, &T, &Q, &v_i) != AR_OK)
             m->failed = 1;
         domega = ar_rotor_spin_rate(m->wk, m->r, Q);
     }
@@ -254,7 +260,7 @@ static int output_row(Model *m, double t, const double *y, double theta, int dep
     if (ar_atmosphere_unchecked(m->t, m->wk, m->s->atmosphere, h, &a) != AR_OK) return AR_ENUMERIC;
     if (deployed) {
         if (ar_rotor_performance_from(m->t, m->wk, m->r, y[1], y[2], theta, a.rho, a.mu, m->mass * a.g,
-                                      &m->guess, &o) != AR_OK)
+                                      rotor_height(m, h), &m->guess, &o) != AR_OK)
             return AR_ENUMERIC;
     } else { /* DescentModel.outputs' mask of the stowed rotor */
         o.thrust = o.torque = o.v_i = o.CdR = o.lambda_axial = o.domega_dt = 0.;
@@ -359,6 +365,7 @@ static int make_table(Model *m, const Segment *seg, int n_seg, const Steps *st, 
 int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta, const ArScenario *s,
                    ArDescentResult *out) {
     Model m;
+    ArRotor rotor = *r;
     Solver S;
     Steps store = {NULL, 0, 0};
     Segment seg[3];
@@ -369,7 +376,12 @@ int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta
     memset(&S, 0, sizeof S);
     out->flare_time = NAN;
     out->max_decel_steps = -INFINITY;
-    m.t = t; m.wk = wk; m.r = r; m.s = s;
+    m.t = t; m.wk = wk; m.r = &rotor; m.s = s;
+    if (ar_rotor_set_options(&rotor, s->tip_loss, s->induced_power_factor, s->ground_effect, out->message,
+                             sizeof out->message) != AR_OK) {
+        out->status = AR_EINPUT;
+        goto done;
+    }
     m.mass = s->stage_mass + r->m_recovery; /* DescentModel.mass_kg */
     m.guess.v_i = NAN;
     out->total_mass = m.mass;

@@ -34,6 +34,11 @@ typedef struct {
     double output_dt;              /* s, > 0: output table spacing; <= 0: no table */
     double t_max;                  /* s after deployment: give up (as simulate_descent's 1e5 s) */
     int table_threads;             /* threads evaluating the output table's rows (<= 1: this one) */
+    /* inflow options of Scenario (applied to the rotor by ar_rotor_set_options) */
+    int tip_loss;                  /* Prandtl's tip loss in the momentum balance */
+    double induced_power_factor;   /* kappa of the johnson inflow, [1, 2] */
+    int ground_effect;             /* Cheeseman-Bennett factor at z = max(h, 0) + rotor_height */
+    double rotor_height;           /* m, rotor disk above the stage's lowest point */
 } ArScenario;
 
 typedef struct {

@@ -134,16 +134,37 @@ int ar_rotor_init(ArRotor *r, ArWork *wk, double nb, double radius, double chord
         message(err, n_err, "n_sections must be an integer in [1, 1000], got %g", n);
         return AR_EINPUT;
     }
-    if (inflow != AR_INFLOW_PAPER && inflow != AR_INFLOW_MOMENTUM) {
-        message(err, n_err, "inflow must be 'paper' (0) or 'momentum' (1), got %g", (double)inflow);
+    if (inflow != AR_INFLOW_PAPER && inflow != AR_INFLOW_MOMENTUM && inflow != AR_INFLOW_JOHNSON) {
+        message(err, n_err, "inflow must be 'paper' (0), 'momentum' (1) or 'johnson' (2), got %g", (double)inflow);
         return AR_EINPUT;
     }
     r->nb = nb; r->radius = radius; r->chord = chord; r->root_cutout = root_cutout;
     r->n_sections = n_sections; r->inflow = inflow;
+    r->kappa = 1.0; r->tip_loss = 0; r->ground_effect = 0;
     in[0] = &r->nb; in[1] = &r->radius; in[2] = &r->chord; in[3] = &r->root_cutout; in[4] = &n;
     out[0] = &r->dx; out[1] = &r->area; out[2] = &r->sigma; out[3] = &r->m_rot;
     out[4] = &r->m_recovery; out[5] = &r->inertia;
     return call(arx_geometry, wk, in, 5, out, 6) ? AR_ENUMERIC : AR_OK;
+}
+
+int ar_rotor_set_options(ArRotor *r, int tip_loss, double kappa, int ground_effect, char *err, size_t n_err) {
+    if (tip_loss && r->inflow == AR_INFLOW_PAPER) {
+        message(err, n_err, "tip_loss needs a thrust-consistent inflow model ('momentum' or 'johnson'), "
+                "got 'paper' (%g)", (double)r->inflow);
+        return AR_EINPUT;
+    }
+    if (!isfinite(kappa) || !(kappa >= 1.0 && kappa <= 2.0)) {
+        message(err, n_err, "induced_power_factor must lie in [1, 2], got %g", kappa);
+        return AR_EINPUT;
+    }
+    if (kappa != 1.0 && r->inflow != AR_INFLOW_JOHNSON) {
+        message(err, n_err, "induced_power_factor applies to the 'johnson' inflow only, got %g", kappa);
+        return AR_EINPUT;
+    }
+    r->tip_loss = tip_loss != 0;
+    r->kappa = kappa;
+    r->ground_effect = ground_effect != 0;
+    return AR_OK;
 }
 
 int ar_rotor_thrust_torque(const ArTables *t, ArWork *wk, const ArRotor *r, double U_P, double omega,
@@ -188,21 +209,85 @@ static double induced(ArWork *wk, double V_c, double v_h) {
     return v_i;
 }
 
+/* inflow.inflow_curve of the rotor's model at load T (the weight for paper, else the BET thrust),
+ * momentum-balance area A and ground-effect factor kg */
+static double curve(ArWork *wk, const ArRotor *r, double V_c, double T, double rho, double A, double kg) {
+    double v_i = NAN;
+    double *out[1] = {&v_i};
+    if (r->inflow == AR_INFLOW_JOHNSON) {
+        const double *in[6] = {&V_c, &T, &rho, &A, &r->kappa, &kg};
+        call(arx_curve_johnson, wk, in, 6, out, 1);
+    } else {
+        const double *in[5] = {&V_c, &T, &rho, &A, &kg};
+        call(arx_curve_momentum, wk, in, 5, out, 1);
+    }
+    return v_i;
+}
+
+/* Rotor.momentum_area: A, or with tip loss inflow.tip_loss_area of the sections' pairwise sums */
+static int momentum_area(ArWork *wk, const ArRotor *r, double U_P, double omega, double *A) {
+    double wF[AR_MAX_SECTIONS], wx[AR_MAX_SECTIONS], x, sF, sx;
+    const double *in[6];
+    double *out[2];
+    int j;
+    if (!r->tip_loss) { *A = r->area; return AR_OK; }
+    in[0] = &U_P; in[1] = &omega; in[2] = &x; in[3] = &r->dx; in[4] = &r->radius; in[5] = &r->nb;
+    for (j = 0; j < r->n_sections; ++j) {
+        x = r->root_cutout + ((double)j + 0.5) * r->dx; /* RotorGeometry.x_m */
+        out[0] = wF + j; out[1] = wx + j;
+        if (call(arx_tip_loss_weights, wk, in, 6, out, 2)) return AR_ENUMERIC;
+    }
+    sF = ar_pairwise_sum(wF, r->n_sections);
+    sx = ar_pairwise_sum(wx, r->n_sections);
+    {
+        const double *in3[3] = {&r->area, &sF, &sx};
+        double *out1[1] = {A};
+        if (call(arx_tip_loss_area, wk, in3, 3, out1, 1)) return AR_ENUMERIC;
+    }
+    return isfinite(*A) ? AR_OK : AR_ENUMERIC;
+}
+
+/* the ground-effect factor at rotor height `height` (1: option off or no height) */
+static double ground_factor(ArWork *wk, const ArRotor *r, double height) {
+    double k = 1.0;
+    if (r->ground_effect && isfinite(height)) {
+        const double *in[2] = {&height, &r->radius};
+        double *out[1] = {&k};
+        if (call(arx_ground_effect, wk, in, 2, out, 1)) return NAN;
+    }
+    return k;
+}
+
+/* Rotor.induced_velocity takes the general residual (a curve of either sign of thrust, bracketed on
+ * both sides) for johnson, tip loss or ground effect, the one-sided momentum residual otherwise */
+static int two_sided(const ArRotor *r, double height) {
+    return r->inflow == AR_INFLOW_JOHNSON || r->tip_loss || (r->ground_effect && isfinite(height));
+}
+
 typedef struct {
     const ArTables *t; ArWork *wk; const ArRotor *r;
     double V_c, omega, theta, rho, mu;
+    int general;   /* two_sided(): the curve residual */
+    double kg;     /* ground-effect factor */
     double T, Q; /* thrust and torque at the last v_i evaluated */
     int failed;
 } Residual;
 
-/* r(v_i) = v_i - induced_velocity(V_c, v_h(T_BET(V_c - v_i))) (inflow.solve_momentum_inflow) */
+/* r(v_i) = v_i - induced_velocity(V_c, v_h(T_BET(V_c - v_i))) (inflow.solve_momentum_inflow), or
+ * with the general curve v_i - inflow_curve(V_c, T_BET, rho, A_eff(V_c - v_i), kappa, kg) */
 static double residual(Residual *p, double v_i) {
+    double A;
     if (ar_rotor_thrust_torque(p->t, p->wk, p->r, p->V_c - v_i, p->omega, p->theta, p->rho, p->mu,
                                &p->T, &p->Q, NULL) != AR_OK) {
         p->failed = 1;
         return NAN;
     }
-    return v_i - induced(p->wk, p->V_c, hover(p->wk, p->T, p->rho, p->r->area));
+    if (!p->general) return v_i - induced(p->wk, p->V_c, hover(p->wk, p->T, p->rho, p->r->area));
+    if (momentum_area(p->wk, p->r, p->V_c - v_i, p->omega, &A) != AR_OK) {
+        p->failed = 1;
+        return NAN;
+    }
+    return v_i - curve(p->wk, p->r, p->V_c, p->T, p->rho, A, p->kg);
 }
 
 static double sign(double x) { return (x > 0) - (x < 0); }
@@ -244,19 +329,20 @@ static double chandrupatla(Residual *p, double x1, double f1, double x2, double 
  * residual's slope there, g->slope) to the same termination as the bracketed solve (a step below
  * |x| AR_MOMENTUM_XRTOL + AR_MOMENTUM_XATOL; the last evaluated iterate is returned, its error is
  * below that step at superlinear convergence), at most AR_WARM_MAX_ITER residuals; 0 if it does not
- * converge, is not finite or leaves v_i >= 0 (the caller then solves from the cold bracket). */
+ * converge, is not finite or leaves v_i >= 0 (one-sided momentum residual; the caller then solves
+ * from the cold bracket). */
 #define AR_WARM_MAX_ITER 8
 static int secant_from(Residual *p, ArInflowGuess *g, double *root) {
     double x0 = g->v_i, f0, x1, f1, x2, slope = g->slope;
     int k;
-    if (!isfinite(x0) || x0 < 0.) return 0;
+    if (!isfinite(x0) || (x0 < 0. && !p->general)) return 0; /* v_i < 0 only with the general curve */
     f0 = residual(p, x0);
     if (p->failed || !isfinite(f0)) return 0;
     if (f0 == 0.) { *root = x0; return 1; }
     if (!(slope > 0.1 && slope < 1e3)) slope = 1.0; /* r'(v_i) = 1 + (dv_i/dT)(-dT/dU_P): ~1..3 */
     x1 = x0 - f0 / slope;
     for (k = 0; k < AR_WARM_MAX_ITER; ++k) {
-        if (!isfinite(x1) || x1 < 0.) return 0;
+        if (!isfinite(x1) || (x1 < 0. && !p->general)) return 0;
         f1 = residual(p, x1);
         if (p->failed || !isfinite(f1)) return 0;
         if (f1 == 0.) { *root = x1; return 1; }
@@ -270,18 +356,22 @@ static int secant_from(Residual *p, ArInflowGuess *g, double *root) {
 }
 
 int ar_rotor_inflow(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                    double theta, double rho, double mu, double weight, ArInflowGuess *guess,
-                    double *v_i, double *T, double *Q) {
-    double v_h_w = hover(wk, weight, rho, r->area), lo, hi, r_lo, r_hi;
+                    double theta, double rho, double mu, double weight, double height,
+                    ArInflowGuess *guess, double *v_i, double *T, double *Q) {
+    double v_h_w = hover(wk, weight, rho, r->area), lo, hi, r_lo, r_hi, width;
     Residual p;
     int k, status = AR_OK;
     if (T) *T = NAN;
     if (Q) *Q = NAN;
+    p.kg = ground_factor(wk, r, height);
+    if (!isfinite(p.kg)) return AR_ENUMERIC;
     if (r->inflow == AR_INFLOW_PAPER) { /* v_h from the weight (eq. 23) */
-        *v_i = induced(wk, V_c, v_h_w);
+        *v_i = (r->ground_effect && isfinite(height)) ? curve(wk, r, V_c, weight, rho, r->area, p.kg)
+                                                      : induced(wk, V_c, v_h_w);
         return isfinite(*v_i) ? AR_OK : AR_ENUMERIC;
     }
     p.t = t; p.wk = wk; p.r = r; p.V_c = V_c; p.omega = omega; p.theta = theta; p.rho = rho; p.mu = mu;
+    p.general = two_sided(r, height);
     p.failed = 0;
     if (guess && secant_from(&p, guess, v_i)) {
         guess->v_i = *v_i;
@@ -291,17 +381,34 @@ int ar_rotor_inflow(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c,
         return AR_OK;
     }
     p.failed = 0;
-    lo = 0.;
-    hi = fabs(V_c) + 2.0 * (v_h_w > AR_MOMENTUM_FLOOR ? v_h_w : AR_MOMENTUM_FLOOR);
-    r_hi = residual(&p, hi);
-    for (k = 0; r_hi <= 0. && k < AR_MOMENTUM_DOUBLINGS; ++k) { /* grow the bracket [0, hi] */
-        lo = hi;
-        hi = 2.0 * hi;
+    width = fabs(V_c) + 2.0 * (v_h_w > AR_MOMENTUM_FLOOR ? v_h_w : AR_MOMENTUM_FLOOR);
+    if (p.general) { /* [-w, w], each end doubled until the residual has its sign there */
+        hi = width;
         r_hi = residual(&p, hi);
+        for (k = 0; !p.failed && r_hi <= 0. && k < AR_MOMENTUM_DOUBLINGS; ++k) {
+            hi = 2.0 * hi;
+            r_hi = residual(&p, hi);
+        }
+        lo = -width;
+        r_lo = residual(&p, lo);
+        for (k = 0; !p.failed && r_lo >= 0. && k < AR_MOMENTUM_DOUBLINGS; ++k) {
+            lo = 2.0 * lo;
+            r_lo = residual(&p, lo);
+        }
+        if (p.failed || !(r_hi > 0.) || !(r_lo < 0.)) return AR_ENUMERIC;
+    } else { /* [0, w], grown upwards */
+        lo = 0.;
+        hi = width;
+        r_hi = residual(&p, hi);
+        for (k = 0; r_hi <= 0. && k < AR_MOMENTUM_DOUBLINGS; ++k) {
+            lo = hi;
+            hi = 2.0 * hi;
+            r_hi = residual(&p, hi);
+        }
+        if (p.failed || !(r_hi > 0.)) return AR_ENUMERIC;
+        r_lo = residual(&p, lo);
+        if (p.failed) return AR_ENUMERIC;
     }
-    if (p.failed || !(r_hi > 0.)) return AR_ENUMERIC;
-    r_lo = residual(&p, lo);
-    if (p.failed) return AR_ENUMERIC;
     if (r_lo == 0.) { *v_i = lo; status = AR_OK; }
     else *v_i = chandrupatla(&p, lo, r_lo, hi, r_hi, &status);
     if (status != AR_OK || !isfinite(*v_i)) return AR_ENUMERIC;
@@ -310,26 +417,25 @@ int ar_rotor_inflow(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c,
 }
 
 int ar_rotor_induced(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                     double theta, double rho, double mu, double weight, double *v_i) {
-    return ar_rotor_inflow(t, wk, r, V_c, omega, theta, rho, mu, weight, NULL, v_i, NULL, NULL);
+                     double theta, double rho, double mu, double weight, double height, double *v_i) {
+    return ar_rotor_inflow(t, wk, r, V_c, omega, theta, rho, mu, weight, height, NULL, v_i, NULL, NULL);
 }
 
 int ar_rotor_loads(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                   double theta, double rho, double mu, double weight, ArInflowGuess *guess,
-                   double *T, double *Q, double *v_i) {
-    int s = ar_rotor_inflow(t, wk, r, V_c, omega, theta, rho, mu, weight, guess, v_i, T, Q);
+                   double theta, double rho, double mu, double weight, double height,
+                   ArInflowGuess *guess, double *T, double *Q, double *v_i) {
+    int s = ar_rotor_inflow(t, wk, r, V_c, omega, theta, rho, mu, weight, height, guess, v_i, T, Q);
     if (s != AR_OK) return s;
     if (isfinite(*T) && isfinite(*Q)) return AR_OK; /* the root's own residual evaluation */
     return ar_rotor_thrust_torque(t, wk, r, V_c - *v_i, omega, theta, rho, mu, T, Q, NULL);
 }
 
-int ar_rotor_performance_from(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                              double theta, double rho, double mu, double weight, ArInflowGuess *guess,
-                              ArRotorOut *o) {
+int ar_rotor_performance_at(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
+                            double theta, double rho, double mu, double v_i, ArRotorOut *o) {
     double stalled;
-    int s = ar_rotor_inflow(t, wk, r, V_c, omega, theta, rho, mu, weight, guess, &o->v_i, NULL, NULL);
-    if (s != AR_OK) return s;
-    o->U_P = V_c - o->v_i;
+    int s;
+    o->v_i = v_i;
+    o->U_P = V_c - v_i;
     s = ar_rotor_thrust_torque(t, wk, r, o->U_P, omega, theta, rho, mu, &o->thrust, &o->torque, &stalled);
     if (s != AR_OK) return s;
     o->stalled_fraction = stalled / (r->radius - r->root_cutout);
@@ -341,9 +447,34 @@ int ar_rotor_performance_from(const ArTables *t, ArWork *wk, const ArRotor *r, d
     return AR_OK;
 }
 
+int ar_rotor_performance_from(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
+                              double theta, double rho, double mu, double weight, double height,
+                              ArInflowGuess *guess, ArRotorOut *o) {
+    double v_i;
+    int s = ar_rotor_inflow(t, wk, r, V_c, omega, theta, rho, mu, weight, height, guess, &v_i, NULL, NULL);
+    if (s != AR_OK) return s;
+    return ar_rotor_performance_at(t, wk, r, V_c, omega, theta, rho, mu, v_i, o);
+}
+
 int ar_rotor_performance(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                         double theta, double rho, double mu, double weight, ArRotorOut *o) {
-    return ar_rotor_performance_from(t, wk, r, V_c, omega, theta, rho, mu, weight, NULL, o);
+                         double theta, double rho, double mu, double weight, double height, ArRotorOut *o) {
+    return ar_rotor_performance_from(t, wk, r, V_c, omega, theta, rho, mu, weight, height, NULL, o);
+}
+
+int ar_rotor_dynamic_inflow(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double v_i,
+                            double omega, double theta, double rho, double mu, double weight,
+                            double height, double *T, double *Q, double *dvi_dt) {
+    double U_P = V_c - v_i, A, kg = ground_factor(wk, r, height), v_qs;
+    int s = ar_rotor_thrust_torque(t, wk, r, U_P, omega, theta, rho, mu, T, Q, NULL);
+    if (s != AR_OK) return s;
+    if (momentum_area(wk, r, U_P, omega, &A) != AR_OK) return AR_ENUMERIC;
+    v_qs = curve(wk, r, V_c, r->inflow == AR_INFLOW_PAPER ? weight : *T, rho, A, kg);
+    {
+        const double *in[6] = {&v_i, &v_qs, T, &rho, &r->area, &r->radius};
+        double *out[1] = {dvi_dt};
+        if (call(arx_dynamic_inflow, wk, in, 6, out, 1)) return AR_ENUMERIC;
+    }
+    return isfinite(*dvi_dt) ? AR_OK : AR_ENUMERIC;
 }
 
 double ar_rotor_spin_rate(ArWork *wk, const ArRotor *r, double Q) {

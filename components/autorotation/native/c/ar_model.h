@@ -2,8 +2,8 @@
  *
  * Every formula of the physics is generated from the Python core (autorotation.physics) by
  * autorotation.native.codegen; this file only strings the generated functions together the way the
- * Python core does (the section sum of eqs. 10-11, the paper and momentum inflow models of
- * Rotor.induced_velocity, the order of DescentModel.rates) and holds the numerical methods that are
+ * Python core does (the section sum of eqs. 10-11, the paper, momentum and johnson inflow models of
+ * Rotor.induced_velocity with its options (tip-loss area, kappa, ground effect), the dynamic inflow rate, the order of DescentModel.rates) and holds the numerical methods that are
  * not physics: the bracketed Chandrupatla root solve of the momentum inflow (the same algorithm and
  * tolerances as scipy.optimize.elementwise.find_root in autorotation.physics.inflow) and numpy's
  * pairwise summation.  SI units everywhere.
@@ -51,15 +51,27 @@ void ar_work_free(ArWork *wk);
 typedef struct {
     double nb, radius, chord, root_cutout; /* N_b, R m, c m, r_root m */
     int n_sections;
-    int inflow;                            /* AR_INFLOW_PAPER or AR_INFLOW_MOMENTUM */
+    int inflow;                            /* AR_INFLOW_PAPER, AR_INFLOW_MOMENTUM or AR_INFLOW_JOHNSON */
     /* derived by ar_rotor_init (ar_geometry): */
     double dx, area, sigma, m_rot, m_recovery, inertia;
+    /* inflow options (Rotor's arguments; ar_rotor_init: all off, ar_rotor_set_options): */
+    double kappa;                          /* induced-power factor of the johnson inflow, [1, 2] */
+    int tip_loss;                          /* Prandtl's tip loss in the momentum balance */
+    int ground_effect;                     /* Cheeseman-Bennett factor, needs the height argument */
 } ArRotor;
 
 /* validate the design like RotorGeometry.create (+ the documented bounds AR_MAX_BLADES,
  * AR_MAX_SECTIONS) and derive the geometry; AR_EINPUT with a message naming the parameter */
 int ar_rotor_init(ArRotor *r, ArWork *wk, double nb, double radius, double chord, double root_cutout,
                   int n_sections, int inflow, char *err, size_t n_err);
+
+/* the inflow options of Rotor(tip_loss, induced_power_factor, ground_effect), validated like
+ * Rotor.__init__ (tip loss with a thrust-consistent model only, kappa in [1, 2] and != 1 with
+ * johnson only); AR_EINPUT with a message naming the option */
+int ar_rotor_set_options(ArRotor *r, int tip_loss, double kappa, int ground_effect, char *err, size_t n_err);
+
+/* Every inflow function below takes `height`, the rotor's height above the ground in m (the
+ * ground-effect option; NAN, or the option off: out of ground effect). */
 
 typedef struct {
     double thrust, torque, v_i, U_P, CdR, lambda_axial, stalled_fraction, domega_dt;
@@ -70,7 +82,7 @@ int ar_rotor_thrust_torque(const ArTables *t, ArWork *wk, const ArRotor *r, doub
                            double theta, double rho, double mu, double *T, double *Q, double *stalled);
 /* v_i m/s of the rotor's inflow model (Rotor.induced_velocity) */
 int ar_rotor_induced(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                     double theta, double rho, double mu, double weight, double *v_i);
+                     double theta, double rho, double mu, double weight, double height, double *v_i);
 /* Warm start of the momentum inflow (state carried by a caller from one evaluation to the next, e.g.
  * along a trajectory): the previous root v_i and the residual's slope there; the counters report how
  * many solves took the warm (secant) and the cold (bracketed Chandrupatla) route.  Initialise with
@@ -82,19 +94,28 @@ typedef struct { double v_i, slope; long n_warm, n_cold; } ArInflowGuess;
  * T, Q (may be NULL): the thrust and torque at the returned v_i when the solve evaluated them there,
  * NAN otherwise (paper inflow, cold solve). */
 int ar_rotor_inflow(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                    double theta, double rho, double mu, double weight, ArInflowGuess *guess,
-                    double *v_i, double *T, double *Q);
+                    double theta, double rho, double mu, double weight, double height,
+                    ArInflowGuess *guess, double *v_i, double *T, double *Q);
 /* Rotor.loads: T, Q and v_i (DescentModel.rates' needs), with an optional warm start */
 int ar_rotor_loads(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                   double theta, double rho, double mu, double weight, ArInflowGuess *guess,
-                   double *T, double *Q, double *v_i);
+                   double theta, double rho, double mu, double weight, double height,
+                   ArInflowGuess *guess, double *T, double *Q, double *v_i);
 /* every output of Rotor.performance at (V_c, omega, theta, rho, mu, weight) */
 int ar_rotor_performance(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                         double theta, double rho, double mu, double weight, ArRotorOut *out);
+                         double theta, double rho, double mu, double weight, double height,
+                         ArRotorOut *out);
 /* ar_rotor_performance with an optional warm start of the momentum inflow (guess may be NULL) */
 int ar_rotor_performance_from(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                              double theta, double rho, double mu, double weight, ArInflowGuess *guess,
-                              ArRotorOut *out);
+                              double theta, double rho, double mu, double weight, double height,
+                              ArInflowGuess *guess, ArRotorOut *out);
+/* the same with v_i given (a dynamic-inflow state) instead of the model's quasi-steady value */
+int ar_rotor_performance_at(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
+                            double theta, double rho, double mu, double v_i, ArRotorOut *out);
+/* Rotor.dynamic_inflow_rate: T, Q at U_P = V_c - v_i and d v_i/dt towards the model's quasi-steady
+ * v_i at that thrust (one-state dynamic inflow) */
+int ar_rotor_dynamic_inflow(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double v_i,
+                            double omega, double theta, double rho, double mu, double weight,
+                            double height, double *T, double *Q, double *dvi_dt);
 /* d omega/dt = Q / I_rotor (eq. 19, the generated arx_rotor_derived) */
 double ar_rotor_spin_rate(ArWork *wk, const ArRotor *r, double Q);
 /* check the rotor inputs like the rotor FMU (finite, rho, mu > 0, weight >= 0, |theta| <= 30 deg) */

@@ -89,15 +89,13 @@ def test_paper_scenario_summary_equals_numpy(inflow, atmosphere, flare):
     _compare(fast, ref)
 
 
-# the inflow options in the kernel: a 400 m descent (deployment transient, steady descent, flare,
-# touchdown) keeps the numpy references (LSODA at rtol 1e-10, the cost of a root solve per rate
-# evaluation) to ~20 s each
+# the inflow options in the kernel: a 150 m descent (deployment transient, steady descent, flare,
+# touchdown) keeps the numpy references (LSODA at rtol 1e-10, a root solve per rate evaluation) to
+# ~30 s each
 OPTION_CASES = {
-    "johnson": dict(inflow="johnson"),
     "johnson-flare": dict(inflow="johnson", flare_height_m=20.0),
     "johnson-tip_loss": dict(inflow="johnson", tip_loss=True),
     "johnson-tip_loss-kappa1.15": dict(inflow="johnson", tip_loss=True, induced_power_factor=1.15),
-    "momentum-tip_loss-ground_effect": dict(inflow="momentum", tip_loss=True, ground_effect=True),
     "johnson-ground_effect-flare": dict(inflow="johnson", ground_effect=True, flare_height_m=20.0),
     "paper-ground_effect": dict(inflow="paper", ground_effect=True),
 }
@@ -105,7 +103,7 @@ OPTION_CASES = {
 
 @pytest.mark.parametrize("case", list(OPTION_CASES))
 def test_inflow_option_summary_equals_numpy(case):
-    sc = Scenario(h0_m=400.0, **OPTION_CASES[case])
+    sc = Scenario(h0_m=150.0, **OPTION_CASES[case])
     fast = simulate_descent(Design(), sc, rtol=RTOL_NATIVE, backend="native")
     ref = simulate_descent(Design(), sc, rtol=1e-10, backend="numpy")
     _compare(fast, ref)

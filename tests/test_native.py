@@ -75,7 +75,7 @@ INFLOW_OPTIONS = [("johnson", {}), ("johnson", dict(tip_loss=True)),
 
 
 @pytest.mark.parametrize("inflow, options", INFLOW_OPTIONS,
-                         ids=lambda v: v if isinstance(v, str) else "-".join(f"{k}={x}" for k, x in v.items()))
+                         ids=lambda v: v if isinstance(v, str) else "-".join(f"{k}={x}" for k, x in v.items()) or "defaults")
 @pytest.mark.parametrize("design", DESIGNS, ids=lambda d: f"nb{d[0]}-R{d[1]}-n{d[4]}")
 def test_inflow_options_agree_with_numpy(design, inflow, options):
     """Johnson's curve (two-sided bracket), Prandtl's tip-loss area, kappa and the ground effect

@@ -140,6 +140,79 @@ def test_rotor_grid_equals_the_python_core():
     assert n >= 1000
 
 
+INFLOW_CASES = [("johnson", {}), ("johnson", dict(tip_loss=True, induced_power_factor=1.15)),
+                ("momentum", dict(tip_loss=True)), ("johnson", dict(ground_effect=True, rotor_height=2.0)),
+                ("paper", dict(ground_effect=True))]
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("inflow, options", INFLOW_CASES, ids=lambda v: v if isinstance(v, str) else
+                         "-".join(f"{k}={x}" for k, x in v.items()) or "defaults")
+def test_rotor_inflow_options_equal_the_python_core(fmi, inflow, options):
+    """The new parameters (inflow 'johnson', tip_loss, induced_power_factor, ground_effect with
+    rotor_height and the input h) give Rotor's numbers: 5 omega x 6 V_c x 3 theta x 3 heights,
+    1e-9 of the grid's largest magnitude; the negative-thrust branch of 'johnson' included."""
+    design = DESIGNS[0]
+    air = get_atmosphere("thesis")(100.0)
+    core_opts = {k: v for k, v in options.items() if k != "rotor_height"}
+    core = Rotor(RotorGeometry.create(*design), inflow, **core_opts)
+    pars = dict(nb=design[0], radius=design[1], chord=design[2], root_cutout=design[3], n_sections=design[4],
+                inflow=inflow, **options)
+    fmu = Native("rotor", fmi, **pars)
+    try:
+        got, ref = [], []
+        for omega in (0.0, 5.0, 20.0, 55.0, 90.0):
+            fmu.fmu.reset()
+            fmu.set(omega0=omega, **pars)
+            fmu.init(deployed=True)
+            for h in (0.0, 2.0, 50.0):
+                z = h + options.get("rotor_height", 3.0) if options.get("ground_effect") else None
+                for th in np.radians([-12.0, -2.8123, 6.0]):
+                    for vc in (-3.0, 0.0, 4.0, 10.0, 25.0, 40.0):
+                        fmu.set(V_c=vc, rho=float(air.rho), mu=float(air.mu), theta=th, weight=700.0, h=h)
+                        got.append(fmu.get("thrust", "torque", "v_i"))
+                        p = core.performance(vc, omega, th, float(air.rho), float(air.mu), 700.0, z)
+                        ref.append([float(p["thrust"]), float(p["torque"]), float(p["v_i"])])
+        got, ref = np.array(got), np.array(ref)
+        err = np.max(np.abs(got - ref) / np.max(np.abs(ref), axis=0))
+        assert err <= 1e-9, err
+        if inflow == "johnson":
+            assert np.any(ref[:, 0] < 0) and np.any(ref[:, 2] < 0)
+    finally:
+        fmu.close()
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("parameters, word", [
+    (dict(inflow="paper", tip_loss=True), "tip_loss"),
+    (dict(inflow="johnson", induced_power_factor=2.5), "induced_power_factor"),
+    (dict(inflow="momentum", induced_power_factor=1.2), "induced_power_factor"),
+    (dict(inflow="johnson", ground_effect=True, rotor_height=-1.0), "rotor_height"),
+])
+def test_invalid_inflow_option_is_fmi_error_naming_it(native, fmi, parameters, word):
+    s = native("rotor", fmi, logging_on=False, **parameters)
+    s.fmu.enterInitializationMode()
+    assert s.status_of(s.fmu.exitInitializationMode) == ERROR
+    assert s.errors() and word in s.errors()[0], s.messages
+
+
+def test_descent_through_the_fmus_with_johnson_agrees_with_the_fast_path():
+    """The master passes the inflow options (and the stage height for the ground effect): the
+    co-simulation with johnson, tip loss, kappa and ground effect lands where simulate_descent does."""
+    from autorotation.fmi.master import simulate_cosim
+    from autorotation.simulation.descent import Design, Scenario, simulate_descent
+
+    sc = Scenario(h0_m=400.0, inflow="johnson", tip_loss=True, induced_power_factor=1.15, ground_effect=True,
+                  flare_height_m=20.0)
+    co = simulate_cosim(Design(), sc).summary
+    ref = simulate_descent(Design(), sc, rtol=1e-8).summary
+    plain = simulate_descent(Design(), Scenario(h0_m=400.0, flare_height_m=20.0), rtol=1e-8).summary
+    for k in ("touchdown_speed_m_s", "touchdown_time_s", "omega_touchdown_rad_s"):
+        assert co[k] == pytest.approx(ref[k], rel=5e-3), k
+    # and the options matter by far more than that
+    assert abs(ref["touchdown_speed_m_s"] / plain["touchdown_speed_m_s"] - 1) > 0.02
+
+
 # --- a whole descent: native FMUs vs pythonfmu FMUs under our master -------------------------------
 
 PYTHONFMU_RUN = r'''
@@ -186,7 +259,8 @@ def test_the_interface_of_the_pythonfmu_fmus_is_kept(pythonfmu_run, name):
             assert (float(v.start) == float(o.start)) if v.type == "Real" else (v.start == o.start), n
         else:
             assert v.initial == "calculated" and v.causality == "output", n
-    assert set(new) - set(old) == ({"landed"} if name == "rotor" else set())
+    added = {"landed", "tip_loss", "induced_power_factor", "ground_effect", "rotor_height", "h"}
+    assert set(new) - set(old) == (added if name == "rotor" else set())
 
 
 def test_descent_through_native_fmus_equals_the_pythonfmu_fmus(pythonfmu_run):

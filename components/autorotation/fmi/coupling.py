@@ -3,7 +3,7 @@
 Gauss-Seidel (``"gs"``, first order), in the order that gives every component the freshest values::
 
     atmosphere(h(t))                  -> rho, mu, g
-    rotor(V_c = v(t), rho, mu, theta, weight = m g, deployed)   integrates omega -> thrust, ...
+    rotor(V_c = v(t), rho, mu, theta, weight = m g, deployed, h)  integrates omega -> thrust, ...
     body(thrust, rho, g, m_recovery)  integrates h, v            -> h(t + H), v(t + H)
 
 Inputs are held constant over the step (zero-order hold); the body gets the rotor's thrust at the
@@ -19,7 +19,7 @@ from __future__ import annotations
 
 COUPLINGS = ("gs", "pc")  # plain Gauss-Seidel (order 1), predictor-corrector Gauss-Seidel (order 2)
 
-ROTOR_INPUTS = ("V_c", "rho", "mu", "theta", "weight")
+ROTOR_INPUTS = ("V_c", "rho", "mu", "theta", "weight", "h")  # h: ground effect (native rotor only)
 ROTOR_OUTPUTS = ("omega", "thrust", "torque", "domega_dt", "v_i", "U_P", "CdR", "lambda_axial",
                  "stalled_fraction")
 BODY_INPUTS = ("thrust", "rho", "g", "m_recovery")
@@ -142,7 +142,7 @@ class Coupling:
         c["h_atm"] = vals[0]
         # 2. rotor with V_c = v(t) (corrector: v_mid), theta, weight, deployment flag
         src = {"V_c": c["v"] if corrector is None else corrector["v_mid"], "rho": rho, "mu": mu,
-               "theta": theta, "weight": self.mass_kg * g}
+               "theta": theta, "weight": self.mass_kg * g, "h": vals[0]}
         vals = [src[n] for n in self.rot_in[3]]
         if hook:
             vals = self._hook("rotor", t, self.rot_in[3], vals)
@@ -156,7 +156,8 @@ class Coupling:
             # predicted h(t + H) (direct feedthrough, read without stepping the atmosphere)
             atm.set_port(self.atm_in, [corrector["h_end"]])
             rho1, mu1, g1 = atm.get_port(self.atm_out)
-            src.update(V_c=corrector["v_end"], rho=rho1, mu=mu1, weight=self.mass_kg * g1)
+            src.update(V_c=corrector["v_end"], rho=rho1, mu=mu1, weight=self.mass_kg * g1,
+                       h=corrector["h_end"])
             rot.set_port(self.rot_in, [src[n] for n in self.rot_in[3]])
         self.read_rotor(c)
         # 3. body with the fresh thrust (corrector: the mean over the step)

@@ -157,6 +157,7 @@ def parameter_values(design: Design, scenario: Scenario, variables: dict, intern
         ("rotor", ("induced_power_factor",), float(sc.induced_power_factor),
          sc.induced_power_factor != 1.0, None),
         ("rotor", ("ground_effect",), bool(sc.ground_effect), sc.ground_effect, None),
+        ("rotor", ("rotor_height",), float(sc.rotor_height_m), sc.ground_effect, None),
         ("rotor", ("dynamic_inflow",), bool(sc.dynamic_inflow), sc.dynamic_inflow, None),
         ("rotor", ("omega0",), 0.0, False, None),
         ("rotor", ("t_deploy",), 1e300 if by_input else float(sc.t_deploy_s), not by_input, None),

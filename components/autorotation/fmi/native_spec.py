@@ -89,8 +89,10 @@ def variables(component: str) -> list[Var]:
             _p("chord", 2, "Real", 0.0926, "blade chord c [m]", "m"),
             _p("root_cutout", 3, "Real", 0.1, "root cut-out radius, BET sections start there [m]", "m"),
             _p("n_sections", 4, "Integer", 20, "BET blade elements per blade (1..1000) [1]"),
-            _p("inflow", 5, "String", "paper", "inflow model: 'paper' (v_h from the weight) or "
-                                               "'momentum' (v_h from the BET thrust) [1]"),
+            _p("inflow", 5, "String", "paper", "inflow model: 'paper' (v_h from the weight), "
+                                               "'momentum' (v_h from the BET thrust) or 'johnson' "
+                                               "(W. Johnson's empirical curve, v_h from the BET thrust "
+                                               "of either sign) [1]"),
             _p("omega0", 6, "Real", 0.0, "rotor speed at deployment [rad/s]", "rad/s"),
             _p("t_deploy", 7, "Real", 3.09, "deployment time, the rotor deploys when time >= t_deploy [s]", "s"),
             _p("dt_internal", 8, "Real", 0.05, "largest RK4 substep of the omega integration "
@@ -119,6 +121,17 @@ def variables(component: str) -> list[Var]:
                "kg.m2", variability="discrete"),
             _i("landed", 27, False, "the stage has landed (connect body.touched_down): while true the rotor is "
                                     "parked, omega held and the loads 0 [1]", "1", "Boolean"),
+            # inflow options (docs/inflow.md), all off by default
+            _p("tip_loss", 28, "Boolean", False, "Prandtl's tip loss in the momentum balance ('momentum' "
+                                                 "and 'johnson' inflow only) [1]"),
+            _p("induced_power_factor", 29, "Real", 1.0, "induced-power factor kappa of the 'johnson' "
+                                                        "inflow, in [1, 2] [1]"),
+            _p("ground_effect", 30, "Boolean", False, "Cheeseman-Bennett ground effect on v_i at the rotor "
+                                                      "height h + rotor_height (needs the input h) [1]"),
+            _p("rotor_height", 31, "Real", STAGE_LENGTH_M, "rotor disk above the stage's lowest point "
+                                                           "(ground effect) [m]", "m"),
+            _i("h", 32, 3000.0, "height of the stage above the ground, used by the ground effect only "
+                                "(connect body.h) [m]", "m"),
         ]
     if component == "body":
         mass = STAGE_MASS_KG + m_rec

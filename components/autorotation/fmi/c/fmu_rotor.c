@@ -25,8 +25,9 @@ static int parameters(FmuInstance *fi, char *err, size_t n_err) {
     int model;
     if (strcmp(inflow, "paper") == 0) model = AR_INFLOW_PAPER;
     else if (strcmp(inflow, "momentum") == 0) model = AR_INFLOW_MOMENTUM;
+    else if (strcmp(inflow, "johnson") == 0) model = AR_INFLOW_JOHNSON;
     else {
-        snprintf(err, n_err, "parameter inflow must be 'paper' or 'momentum', got '%s'", inflow);
+        snprintf(err, n_err, "parameter inflow must be 'paper', 'momentum' or 'johnson', got '%s'", inflow);
         return AR_EINPUT;
     }
     if (!(ns >= 1 && ns <= AR_MAX_SECTIONS)) {
@@ -36,6 +37,15 @@ static int parameters(FmuInstance *fi, char *err, size_t n_err) {
     if (ar_rotor_init(&fi->rotor, &fi->work, V(nb), V(radius), V(chord), V(root_cutout), (int)ns, model, msg,
                       sizeof msg) != AR_OK) {
         snprintf(err, n_err, "parameter %s", msg);
+        return AR_EINPUT;
+    }
+    if (ar_rotor_set_options(&fi->rotor, V(tip_loss) != 0, V(induced_power_factor), V(ground_effect) != 0, msg,
+                             sizeof msg) != AR_OK) {
+        snprintf(err, n_err, "parameter %s", msg);
+        return AR_EINPUT;
+    }
+    if (!isfinite(V(rotor_height)) || !(V(rotor_height) >= 0)) {
+        snprintf(err, n_err, "parameter rotor_height must be finite and >= 0 m, got %g", V(rotor_height));
         return AR_EINPUT;
     }
     fi->model_index = model;
@@ -56,7 +66,17 @@ static void initialize(FmuInstance *fi) {
 }
 
 static int check_inputs(FmuInstance *fi, char *err, size_t n_err) {
+    if (fi->rotor.ground_effect && !isfinite(V(h))) {
+        snprintf(err, n_err, "input h must be finite (ground_effect is on), got %g", V(h));
+        return AR_EINPUT;
+    }
     return ar_rotor_check_inputs(V(V_c), V(omega), V(theta), V(rho), V(mu), V(weight), err, n_err);
+}
+
+/* DescentModel._height: the rotor's height above the ground, max(h, 0) + rotor_height (NAN without
+ * the ground-effect option: out of ground effect) */
+static double rotor_height(FmuInstance *fi) {
+    return fi->rotor.ground_effect ? fmax(V(h), 0.) + V(rotor_height) : NAN;
 }
 
 static int outputs(FmuInstance *fi, char *err, size_t n_err) {
@@ -69,7 +89,7 @@ static int outputs(FmuInstance *fi, char *err, size_t n_err) {
         return AR_OK;
     }
     if (ar_rotor_performance(&fi->tables, &fi->work, &fi->rotor, V(V_c), V(omega), V(theta), V(rho), V(mu),
-                             V(weight), NAN, &o) != AR_OK ||
+                             V(weight), rotor_height(fi), &o) != AR_OK ||
         !(isfinite(o.thrust) && isfinite(o.torque) && isfinite(o.domega_dt) && isfinite(o.v_i) &&
           isfinite(o.U_P) && isfinite(o.CdR) && isfinite(o.lambda_axial) && isfinite(o.stalled_fraction))) {
         snprintf(err, n_err, "the rotor model has no finite solution at omega = %g rad/s", V(omega));
@@ -88,7 +108,7 @@ static int domega(FmuInstance *fi, double omega, double *rate, char *err, size_t
         return AR_ENUMERIC;
     }
     if (ar_rotor_performance(&fi->tables, &fi->work, &fi->rotor, V(V_c), omega, V(theta), V(rho), V(mu),
-                             V(weight), NAN, &o) != AR_OK || !isfinite(o.domega_dt)) {
+                             V(weight), rotor_height(fi), &o) != AR_OK || !isfinite(o.domega_dt)) {
         snprintf(err, n_err, "the rotor model has no finite solution at omega = %g rad/s; try a smaller step",
                  omega);
         return AR_ENUMERIC;

@@ -98,15 +98,34 @@ OPTION_CASES = {
     "johnson-tip_loss-kappa1.15": dict(inflow="johnson", tip_loss=True, induced_power_factor=1.15),
     "johnson-ground_effect-flare": dict(inflow="johnson", ground_effect=True, flare_height_m=20.0),
     "paper-ground_effect": dict(inflow="paper", ground_effect=True),
+    # the dynamic inflow (v_i a 4th state, no root solve: cheap in numpy too, so a longer descent)
+    "dynamic-paper": dict(inflow="paper", dynamic_inflow=True, h0_m=400.0),
+    "dynamic-johnson-tip_loss-ground_effect-flare": dict(inflow="johnson", tip_loss=True, ground_effect=True,
+                                                         dynamic_inflow=True, flare_height_m=20.0, h0_m=400.0),
 }
 
 
 @pytest.mark.parametrize("case", list(OPTION_CASES))
 def test_inflow_option_summary_equals_numpy(case):
-    sc = Scenario(h0_m=150.0, **OPTION_CASES[case])
+    sc = Scenario(**{"h0_m": 150.0, **OPTION_CASES[case]})
     fast = simulate_descent(Design(), sc, rtol=RTOL_NATIVE, backend="native")
     ref = simulate_descent(Design(), sc, rtol=1e-10, backend="numpy")
     _compare(fast, ref)
+
+
+def test_dynamic_inflow_state_is_in_the_table_and_lags_the_quasi_steady_inflow():
+    """With the dynamic inflow v_i is the 4th state: 0 at the deployment, then rising over ~tau
+    (0.1 s) towards the quasi-steady value; the table's v_i is the numpy state's to 1e-6."""
+    sc = Scenario(h0_m=400.0, inflow="johnson", dynamic_inflow=True)
+    fast = simulate_descent(Design(), sc, rtol=1e-10, backend="native").table
+    ref = simulate_descent(Design(), sc, rtol=1e-10, backend="numpy").table
+    quasi = simulate_descent(Design(), Scenario(h0_m=400.0, inflow="johnson"), rtol=1e-10).table
+    on = fast["deployed"] > 0
+    i0 = int(np.argmax(on))
+    assert fast["v_i"][i0] == 0.0 and quasi["v_i"][i0] != 0.0
+    np.testing.assert_allclose(fast["v_i"], ref["v_i"], rtol=0, atol=1e-6 * np.max(np.abs(ref["v_i"])))
+    with pytest.raises(ValueError, match="dynamic"):
+        simulate_batch([4], [1.9213], [0.0926], [-0.049], scenario=sc, backend="native")
 
 
 def test_table_rows_are_the_numpy_outputs_at_the_same_states():

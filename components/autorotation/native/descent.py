@@ -50,7 +50,8 @@ class ArScenario(ctypes.Structure):
     _fields_ = [("h0", _D), ("v0", _D), ("t_deploy", _D), ("flare", _I), ("h_flare", _D),
                 ("theta_flare", _D), ("atmosphere", _I), ("stage_mass", _D), ("drag_area", _D),
                 ("rtol", _D), ("atol", _D), ("output_dt", _D), ("t_max", _D), ("table_threads", _I),
-                ("tip_loss", _I), ("induced_power_factor", _D), ("ground_effect", _I), ("rotor_height", _D)]
+                ("tip_loss", _I), ("induced_power_factor", _D), ("ground_effect", _I), ("rotor_height", _D),
+                ("dynamic_inflow", _I)]
 
 
 class ArDescentResult(ctypes.Structure):
@@ -150,7 +151,7 @@ def scenario_struct(sc, rtol, output_dt) -> ArScenario:
                       drag_area=sc.stage.drag_area_m2, rtol=rtol, atol=rtol, output_dt=output_dt,
                       t_max=T_MAX_S, table_threads=default_threads(), tip_loss=int(sc.tip_loss),
                       induced_power_factor=sc.induced_power_factor, ground_effect=int(sc.ground_effect),
-                      rotor_height=sc.rotor_height_m)
+                      rotor_height=sc.rotor_height_m, dynamic_inflow=int(sc.dynamic_inflow))
 
 
 def run(design, sc, rtol, output_dt) -> dict:

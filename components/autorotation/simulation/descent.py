@@ -253,11 +253,10 @@ BACKENDS = ("auto", "native", "numpy")
 
 
 def _scenario_needs_numpy(sc) -> str | None:
-    """Why the compiled kernel cannot run scenario ``sc`` (None if it can): the dynamic inflow and
-    the dispersion options (temperature offset, mass factor) exist in the numpy core only so far
-    (every inflow model, tip loss, kappa and ground effect are in the kernel)."""
-    for name, default in (("dynamic_inflow", False), ("temperature_offset_K", 0.0),
-                          ("mass_factor", 1.0)):
+    """Why the compiled kernel cannot run scenario ``sc`` (None if it can): the dispersion options
+    (temperature offset, mass factor) exist in the numpy core only so far (every inflow model and
+    option, the dynamic inflow included, is in the kernel)."""
+    for name, default in (("temperature_offset_K", 0.0), ("mass_factor", 1.0)):
         if getattr(sc, name, default) != default:
             return f"{name}={getattr(sc, name)!r}"
     return None
@@ -480,12 +479,12 @@ def simulate_batch(nb, radius_m, chord_m, theta_rad, scenario: Scenario = Scenar
     nb_a, R, c, th = (np.array(a) for a in arrs)
     check_theta(th, "theta")
     geom = RotorGeometry.create(nb_a, R, c, np.full_like(R, root_cutout_m), n_sections)
+    _no_dynamic_inflow(scenario, "simulate_batch")
     if _use_native(backend, nb_a, n_sections, _scenario_needs_numpy(scenario)):
         return _simulate_batch_native(nb_a, R, c, th, scenario.validate(), rtol, root_cutout_m, n_sections,
                                       threads)
     model = DescentModel(geom, scenario)
     sc = model.scenario
-    _no_dynamic_inflow(sc, "simulate_batch")
     n = R.shape[0]
 
     # free fall, all designs together

@@ -14,7 +14,9 @@
 #define AR_THREADS 1
 #endif
 
-#define NY 3
+/* y = (h, v, omega, v_i): v_i is the dynamic-inflow state, 0 with a zero rate without the option
+ * (then it adds nothing to the error norms, whose mean runs over the Model's ny = 3 states) */
+#define NY 4
 #define MAX_STEPS 5000000L
 
 /* -------------------------------------------------------------------------------- the model */
@@ -25,6 +27,7 @@ typedef struct {
     const ArScenario *s;
     double mass, theta;
     int deployed;
+    int ny;                        /* states in the error norms: 3, 4 with the dynamic inflow */
     ArInflowGuess guess;
     long nfev;
     int failed;
@@ -36,14 +39,18 @@ static double rotor_height(const Model *m, double h) {
     return m->s->ground_effect ? h + m->s->rotor_height : NAN;
 }
 
-/* DescentModel.rates: (dh/dt, dv/dt, d omega/dt) at y = (h, v, omega) */
+/* DescentModel.rates: (dh/dt, dv/dt, d omega/dt) at y = (h, v, omega), and with the dynamic inflow
+ * DescentModel.dynamic_rates: d v_i/dt too, v_i = y[3] a state (0 before the deployment) */
 static void rates(Model *m, const double *y, double *f) {
     ArAtmosphereOut a;
-    double h = y[0] > 0. ? y[0] : 0., T = 0., Q = 0., v_i, drag, a_v, domega = 0.;
+    double h = y[0] > 0. ? y[0] : 0., T = 0., Q = 0., v_i, drag, a_v, domega = 0., dvi = 0.;
     ++m->nfev;
     if (ar_atmosphere_unchecked(m->t, m->wk, m->s->atmosphere, h, &a) != AR_OK) m->failed = 1;
     if (m->deployed) {
-        if (ar_rotor_loads(m->t, m->wk, m->r, y[1], y[2], m->theta, a.rho, a.mu, m->mass * a.g,
+        if (m->s->dynamic_inflow ?
+            ar_rotor_dynamic_inflow(m->t, m->wk, m->r, y[1], y[3], y[2], m->theta, a.rho, a.mu, m->mass * a.g,
+                                    rotor_height(m, h), &T, &Q, &dvi) != AR_OK :
+            ar_rotor_loads(m->t, m->wk, m->r, y[1], y[2], m->theta, a.rho, a.mu, m->mass * a.g,
                            rotor_height(m, h), &m->guess, &T, &Q, &v_i) != AR_OK)
             m->failed = 1;
         domega = ar_rotor_spin_rate(m->wk, m->r, Q);
@@ -52,7 +59,8 @@ static void rates(Model *m, const double *y, double *f) {
     f[0] = -y[1];
     f[1] = -a_v;
     f[2] = domega;
-    if (!(isfinite(f[0]) && isfinite(f[1]) && isfinite(f[2]))) m->failed = 1;
+    f[3] = dvi;
+    if (!(isfinite(f[0]) && isfinite(f[1]) && isfinite(f[2]) && isfinite(f[3]))) m->failed = 1;
 }
 
 /* ------------------------------------------------------------------ Dormand-Prince 5(4), scipy */
@@ -64,11 +72,11 @@ typedef struct {
     Step last;
 } Solver;
 
-static double rms_norm(const double *x, const double *scale) {
+static double rms_norm(const double *x, const double *scale, int n) {
     double s = 0.;
     int i;
     for (i = 0; i < NY; ++i) s += (x[i] / scale[i]) * (x[i] / scale[i]);
-    return sqrt(s / NY);
+    return sqrt(s / n);
 }
 
 /* scipy.integrate._ivp.common.select_initial_step, order 4 */
@@ -78,14 +86,14 @@ static double initial_step(Model *m, double t0, const double *y0, const double *
     int i;
     if (interval == 0.) return 0.;
     for (i = 0; i < NY; ++i) scale[i] = atol + fabs(y0[i]) * rtol;
-    d0 = rms_norm(y0, scale);
-    d1 = rms_norm(f0, scale);
+    d0 = rms_norm(y0, scale, m->ny);
+    d1 = rms_norm(f0, scale, m->ny);
     h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
     if (h0 > interval) h0 = interval;
     for (i = 0; i < NY; ++i) y1[i] = y0[i] + h0 * f0[i];
     rates(m, y1, f1);
     for (i = 0; i < NY; ++i) df[i] = f1[i] - f0[i];
-    d2 = rms_norm(df, scale) / h0;
+    d2 = rms_norm(df, scale, m->ny) / h0;
     if (d1 <= 1e-15 && d2 <= 1e-15) h1 = fmax(1e-6, h0 * 1e-3);
     else h1 = pow(0.01 / fmax(d1, d2), 1.0 / 5.0);
     (void)t0;
@@ -128,7 +136,7 @@ static int rk_step(Model *m, Solver *S, double t_bound, double rtol, double atol
             err[i] = e * h;
             scale[i] = atol + fmax(fabs(S->y[i]), fabs(yn[i])) * rtol;
         }
-        err_norm = rms_norm(err, scale);
+        err_norm = rms_norm(err, scale, m->ny);
         if (err_norm < 1.) {
             factor = err_norm == 0. ? AR_RK_MAX_FACTOR
                                     : fmin(AR_RK_MAX_FACTOR, AR_RK_SAFETY * pow(err_norm, -0.2));
@@ -259,7 +267,9 @@ static int output_row(Model *m, double t, const double *y, double theta, int dep
     double h = y[0] > 0. ? y[0] : 0., drag, a_v;
     if (ar_atmosphere_unchecked(m->t, m->wk, m->s->atmosphere, h, &a) != AR_OK) return AR_ENUMERIC;
     if (deployed) {
-        if (ar_rotor_performance_from(m->t, m->wk, m->r, y[1], y[2], theta, a.rho, a.mu, m->mass * a.g,
+        if (m->s->dynamic_inflow ? ar_rotor_performance_at(m->t, m->wk, m->r, y[1], y[2], theta, a.rho, a.mu,
+                                                           y[3], &o) != AR_OK :
+            ar_rotor_performance_from(m->t, m->wk, m->r, y[1], y[2], theta, a.rho, a.mu, m->mass * a.g,
                                       rotor_height(m, h), &m->guess, &o) != AR_OK)
             return AR_ENUMERIC;
     } else { /* DescentModel.outputs' mask of the stowed rotor */
@@ -295,7 +305,7 @@ static void *row_worker(void *arg) {
     m.guess.v_i = NAN; m.guess.slope = 0.; m.guess.n_warm = m.guess.n_cold = 0;
     for (r = job->first; r < job->last; ++r) {
         double *row = job->table + AR_DESCENT_N_COLS * r;
-        y[0] = row[1]; y[1] = row[2]; y[2] = row[5];
+        y[0] = row[1]; y[1] = row[2]; y[2] = row[5]; y[3] = row[9]; /* v_i: the state's column */
         if (output_row(&m, row[0], y, row[14], row[19] > 0., row) != AR_OK) { job->status = AR_ENUMERIC; break; }
     }
     ar_work_free(&wk);
@@ -331,7 +341,7 @@ static int make_table(Model *m, const Segment *seg, int n_seg, const Steps *st, 
                 dense(st->steps + k, t, y);
             }
             if (landed && q == n_seg - 1 && i == n) y[0] = 0.;
-            row[0] = t; row[1] = y[0]; row[2] = y[1]; row[5] = y[2]; row[14] = sg->theta;
+            row[0] = t; row[1] = y[0]; row[2] = y[1]; row[5] = y[2]; row[9] = y[3]; row[14] = sg->theta;
             row[19] = sg->deployed ? 1. : 0.;
             ++r;
         }
@@ -386,7 +396,8 @@ int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta
     m.guess.v_i = NAN;
     out->total_mass = m.mass;
     S.t = 0.;
-    S.y[0] = s->h0; S.y[1] = s->v0; S.y[2] = 0.;
+    S.y[0] = s->h0; S.y[1] = s->v0; S.y[2] = 0.; S.y[3] = 0.;
+    m.ny = s->dynamic_inflow ? 4 : 3;
     out->deploy_time = 0.; out->deploy_height = s->h0; out->deploy_speed = s->v0;
     /* phase 1: free fall, rotor stowed, up to t_deploy (or the ground) */
     if (s->t_deploy > 0) {

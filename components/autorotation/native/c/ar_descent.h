@@ -39,6 +39,7 @@ typedef struct {
     double induced_power_factor;   /* kappa of the johnson inflow, [1, 2] */
     int ground_effect;             /* Cheeseman-Bennett factor at z = max(h, 0) + rotor_height */
     double rotor_height;           /* m, rotor disk above the stage's lowest point */
+    int dynamic_inflow;            /* v_i a 4th state (one-state dynamic inflow), 0 at deployment */
 } ArScenario;
 
 typedef struct {

@@ -1,12 +1,23 @@
 #!/usr/bin/env python
-"""Cost of one rotor evaluation (Rotor.loads) per inflow model and option, numpy path.
+"""Cost of one rotor evaluation per inflow model and option: numpy and the compiled kernel, side by side.
 
-    .venv/bin/python build_tools/benchmark_inflow.py [--repeat 200] [--batch 1000]
+    .venv/bin/python build_tools/benchmark_inflow.py [--repeat 200] [--batch 1000] [--no-numpy-descent]
 
-Issue 10's target: the new model costs no more than 2x the paper inflow per rotor evaluation.
+The issue's target: the new model costs no more than 2x the paper inflow per rotor evaluation.
 ``paper`` is closed form (one blade-element sweep); ``momentum`` and ``johnson`` are thrust-consistent
-(a bracketing root solve, ~10-20 blade-element sweeps), so they cost several times more; the
-numbers are printed, not asserted (timings depend on the machine and its load).
+(a root solve: ~10-20 sweeps from a cold bracket, 2-3 warm-started from the previous root); the
+dynamic inflow makes v_i a state (one sweep, no solve).  Two tables, every figure measured in
+this one run (timings depend on the machine and its load; the ratios are the point):
+
+1. one rotor at one operating point (V_c 12 m/s, omega 60 rad/s, theta -2.8 deg): numpy's
+   ``Rotor.loads`` (one call; and N designs in one vectorised call), the kernel's
+   ``Rotor.performance`` (cold: the bracketed solve every time, plus the stall-lookup sweep of the
+   outputs) per call, with its blade-element sweeps per call;
+2. along the GA descent (3000 m, the default scenario): the compiled descent's cost per rate
+   evaluation (best of 5 wall times of the C descent / rate evaluations, the output table left out:
+   output_dt = 1000 s) and its sweeps per rate evaluation (the root warm-started from the previous
+   evaluation's), next to numpy's (simulate_descent, LSODA) per rate evaluation.  The tip-loss
+   area is a second, cheaper loop over the sections (Prandtl's F), not counted as a sweep.
 """
 import argparse
 import math
@@ -14,10 +25,14 @@ import time
 
 import numpy as np
 
+from autorotation.native import descent as native
 from autorotation.physics.rotor import Rotor, RotorGeometry
+from autorotation.simulation.descent import Design, Scenario, simulate_descent
 
 CASES = (("paper", {}), ("momentum", {}), ("johnson", {}), ("johnson", dict(tip_loss=True)),
-         ("johnson", dict(ground_effect=True)))
+         ("johnson", dict(tip_loss=True, induced_power_factor=1.15)),
+         ("johnson", dict(ground_effect=True)),
+         ("johnson", dict(tip_loss=True, ground_effect=True, dynamic_inflow=True)))
 
 
 def per_call(fn, repeat):
@@ -28,27 +43,85 @@ def per_call(fn, repeat):
     return (time.perf_counter() - t0) / repeat
 
 
+def label(model, opts):
+    return model + "".join(f" +{k}" + (f" {v}" if not isinstance(v, bool) else "") for k, v in opts.items())
+
+
+def rotor_table(repeat, n):
+    k = native.kernel()
+    one = RotorGeometry.create(4, 1.9213, 0.0926, 0.1, 20)
+    rng = np.random.default_rng(0)
+    many = RotorGeometry.create(np.full(n, 4), rng.uniform(1.0, 3.0, n), np.full(n, 0.09), 0.1, 20)
+    V, w, th, rho, mu, W = 12.0, 60.0, math.radians(-2.8), 1.2, 1.8e-5, 300.0
+    m = 2000  # points per compiled call (the ctypes overhead spread over them)
+    pts = [np.full(m, x) for x in (V, w, th, rho, mu, W)]
+    print("One rotor evaluation (4 blades, 20 sections, V_c 12 m/s, omega 60 rad/s):\n")
+    print(f"| model | numpy, one rotor [us] | x paper | numpy, {n} rotors [ms] | x paper "
+          "| compiled, cold [us] | x paper | compiled sweeps |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    base = None
+    for model, opts in CASES:
+        dyn = opts.get("dynamic_inflow", False)
+        ropts = {key: v for key, v in opts.items() if key != "dynamic_inflow"}
+        r1, rn = Rotor(one, model, **ropts), Rotor(many, model, **ropts)
+        cr = k.rotor(4, 1.9213, 0.0926, 0.1, 20, model, **ropts)
+        h = 2.0 if opts.get("ground_effect") else None
+        hs = None if h is None else np.full(m, h)
+        if dyn:  # the rate of the v_i state at v_i = 1 m/s: loads and the lag, no solve
+            t1 = per_call(lambda: r1.dynamic_inflow_rate(V, 1.0, w, th, rho, mu, W, h), repeat)
+            tn = per_call(lambda: rn.dynamic_inflow_rate(V, 1.0, w, th, rho, mu, W, h), max(repeat // 20, 3))
+            vis = np.full(m, 1.0)
+            k.take_sweeps()
+            tc = per_call(lambda: k.rotor_dynamic_inflow(cr, pts[0], vis, *pts[1:], height=hs), 20) / m
+        else:
+            t1 = per_call(lambda: r1.loads(V, w, th, rho, mu, W, h), repeat)
+            tn = per_call(lambda: rn.loads(V, w, th, rho, mu, W, h), max(repeat // 20, 3))
+            k.take_sweeps()
+            tc = per_call(lambda: k.rotor_performance(cr, *pts, height=hs), 20) / m
+        sweeps = k.take_sweeps() / (21 * m)
+        base = base or (t1, tn, tc)
+        print(f"| {label(model, opts)} | {t1 * 1e6:.0f} | {t1 / base[0]:.1f} | {tn * 1e3:.1f} | "
+              f"{tn / base[1]:.1f} | {tc * 1e6:.2f} | {tc / base[2]:.1f} | {sweeps:.1f} |")
+
+
+def descent_table(with_numpy):
+    k = native.kernel()
+    print("\nAlong the GA descent (3000 m, default scenario; compiled at rtol 1e-5, numpy LSODA at "
+          "rtol 1e-5):\n")
+    print("| model | compiled [us / rate eval] | x paper | sweeps / rate eval | rate evals | touchdown [m/s] "
+          "| numpy [us / rate eval] | numpy / compiled |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    base = None
+    for model, opts in CASES:
+        sc = Scenario(inflow=model, **opts).validate()
+        native.run(Design(), sc, 1e-5, 1e3)  # warm up
+        k.take_sweeps()
+        r = native.run(Design(), sc, 1e-5, 1e3)  # the C descent alone (no Python summary)
+        n = r["n_rhs"]
+        sweeps = k.take_sweeps() / n
+        tc = min(per_call(lambda: native.run(Design(), sc, 1e-5, 1e3), 1) for _ in range(5))  # best of 5
+        per = tc / n
+        base = base or per
+        npy = ""
+        if with_numpy:
+            t0 = time.perf_counter()
+            rr = simulate_descent(Design(), sc, backend="numpy")
+            tp = (time.perf_counter() - t0) / rr.summary["n_rhs_evaluations"]
+            npy = f"{tp * 1e6:.0f} | {tp / per:.0f}"
+        else:
+            npy = "- | -"
+        print(f"| {label(model, opts)} | {per * 1e6:.2f} | {per / base:.1f} | {sweeps:.2f} | {n} | "
+              f"{r['table']['v'][-1]:.3f} | {npy} |")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeat", type=int, default=200)
     ap.add_argument("--batch", type=int, default=1000)
+    ap.add_argument("--no-numpy-descent", action="store_true", help="skip the numpy descents (~1-2 min)")
     a = ap.parse_args(argv)
-    one = RotorGeometry.create(4, 1.9213, 0.0926, 0.1, 20)
-    n = a.batch
-    rng = np.random.default_rng(0)
-    many = RotorGeometry.create(np.full(n, 4), rng.uniform(1.0, 3.0, n), np.full(n, 0.09), 0.1, 20)
-    V, w, th = 12.0, 60.0, math.radians(-2.8)
-    print(f"| model | one rotor [us] | x paper | {n} rotors [ms] | x paper |")
-    print("| --- | --- | --- | --- | --- |")
-    base = None
-    for model, opts in CASES:
-        r1, rn = Rotor(one, model, **opts), Rotor(many, model, **opts)
-        h = 2.0 if opts.get("ground_effect") else None
-        t1 = per_call(lambda: r1.loads(V, w, th, 1.2, 1.8e-5, 300.0, h), a.repeat)
-        tn = per_call(lambda: rn.loads(V, w, th, 1.2, 1.8e-5, 300.0, h), max(a.repeat // 20, 3))
-        base = base or (t1, tn)
-        label = model + "".join(f" +{k}" for k in opts)
-        print(f"| {label} | {t1 * 1e6:.0f} | {t1 / base[0]:.1f} | {tn * 1e3:.1f} | {tn / base[1]:.1f} |")
+    rotor_table(a.repeat, a.batch)
+    descent_table(not a.no_numpy_descent)
 
 
 if __name__ == "__main__":

@@ -54,6 +54,11 @@ def test_rotor_agrees_with_numpy(design, inflow):
     ref = Rotor(RotorGeometry.create(*design), inflow)
     p = ref.performance(*pts)
     c = KERNEL.rotor_performance(KERNEL.rotor(*design, inflow=inflow), *pts)
+    _assert_agrees(ref, pts, p, c)
+
+
+def _assert_agrees(ref, pts, p, c):
+    """Kernel outputs c equal numpy's p (Rotor ref at the points pts) to 1e-9."""
     sT, sQ = _scale(ref, *pts[:5], p["U_P"])
     rel = lambda a, b, s: np.abs(a - b) / np.maximum(s, 1e-300)
     assert np.all(np.isfinite(c["thrust"])), "the native rotor failed at some points"
@@ -74,8 +79,11 @@ INFLOW_OPTIONS = [("johnson", {}), ("johnson", dict(tip_loss=True)),
                   ("johnson", dict(tip_loss=True, induced_power_factor=1.3, ground_effect=True))]
 
 
-@pytest.mark.parametrize("inflow, options", INFLOW_OPTIONS,
-                         ids=lambda v: v if isinstance(v, str) else "-".join(f"{k}={x}" for k, x in v.items()) or "defaults")
+def _ids(v):
+    return v if isinstance(v, str) else "-".join(f"{k}={x}" for k, x in v.items()) or "defaults"
+
+
+@pytest.mark.parametrize("inflow, options", INFLOW_OPTIONS, ids=_ids)
 @pytest.mark.parametrize("design", DESIGNS, ids=lambda d: f"nb{d[0]}-R{d[1]}-n{d[4]}")
 def test_inflow_options_agree_with_numpy(design, inflow, options):
     """Johnson's curve (two-sided bracket), Prandtl's tip-loss area, kappa and the ground effect
@@ -87,17 +95,12 @@ def test_inflow_options_agree_with_numpy(design, inflow, options):
     ref = Rotor(RotorGeometry.create(*design), inflow, **options)
     p = ref.performance(*pts, height_m=height)
     c = KERNEL.rotor_performance(KERNEL.rotor(*design, inflow=inflow, **options), *pts, height=height)
-    sT, sQ = _scale(ref, *pts[:5], p["U_P"])
-    rel = lambda a, b, s: np.abs(a - b) / np.maximum(s, 1e-300)
-    assert np.all(np.isfinite(c["thrust"])), "the native rotor failed at some points"
-    assert rel(c["thrust"], p["thrust"], np.maximum(sT, np.abs(p["thrust"]))).max() < 1e-9
-    assert rel(c["torque"], p["torque"], np.maximum(sQ, np.abs(p["torque"]))).max() < 1e-9
-    assert rel(c["v_i"], p["v_i"], np.maximum(np.abs(p["v_i"]), 1e-3)).max() < 1e-9
+    _assert_agrees(ref, pts, p, c)
     if inflow == "johnson":
         assert np.any(p["thrust"] < 0) and np.any(p["v_i"] < 0), "the negative-thrust branch is exercised"
 
 
-@pytest.mark.parametrize("inflow, options", INFLOW_OPTIONS[:5] + [("paper", {})])
+@pytest.mark.parametrize("inflow, options", INFLOW_OPTIONS[:5] + [("paper", {})], ids=_ids)
 def test_dynamic_inflow_rate_agrees_with_numpy(inflow, options):
     """Rotor.dynamic_inflow_rate (loads at the state v_i and the lag towards the quasi-steady curve)
     in the kernel, v_i a free state of either sign."""

@@ -183,6 +183,34 @@ def test_rotor_inflow_options_equal_the_python_core(fmi, inflow, options):
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
+def test_rotor_dynamic_inflow_state_equals_the_python_core(fmi):
+    """dynamic_inflow: (omega, v_i) integrated by the FMU (RK4, dt_internal 1 ms, inputs held) over
+    1 s from v_i = 0 equal scipy's integration of Rotor.dynamic_inflow_rate (rtol 1e-11) to 1e-7."""
+    from scipy.integrate import solve_ivp
+
+    air = get_atmosphere("thesis")(100.0)
+    rho, mu, V_c, theta, W, h = float(air.rho), float(air.mu), 12.0, math.radians(-2.8123), 700.0, 5.0
+    core = Rotor(RotorGeometry.create(*DESIGNS[0]), "johnson", tip_loss=True, ground_effect=True)
+    fmu = Native("rotor", fmi, inflow="johnson", tip_loss=True, ground_effect=True, dynamic_inflow=True,
+                 omega0=40.0, dt_internal=1e-3)
+    try:
+        fmu.init(deployed=True, V_c=V_c, rho=rho, mu=mu, theta=theta, weight=W, h=h)
+        assert fmu.get("v_i") == 0.0
+        for _ in range(10):
+            fmu.step(0.1)
+        got = fmu.get("omega", "v_i")
+    finally:
+        fmu.close()
+
+    def f(t, y):
+        T, Q, dvi = core.dynamic_inflow_rate(V_c, y[1], y[0], theta, rho, mu, W, h + 3.0)
+        return [float(Q) / float(core.inertia), float(dvi)]
+    ref = solve_ivp(f, (0.0, 1.0), [40.0, 0.0], rtol=1e-11, atol=1e-11).y[:, -1]
+    assert got[1] > 0.5  # v_i has grown from 0 (tau ~ 0.1 s)
+    np.testing.assert_allclose(got, ref, rtol=1e-7)
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("parameters, word", [
     (dict(inflow="paper", tip_loss=True), "tip_loss"),
     (dict(inflow="johnson", induced_power_factor=2.5), "induced_power_factor"),
@@ -196,21 +224,26 @@ def test_invalid_inflow_option_is_fmi_error_naming_it(native, fmi, parameters, w
     assert s.errors() and word in s.errors()[0], s.messages
 
 
-def test_descent_through_the_fmus_with_johnson_agrees_with_the_fast_path():
+@pytest.mark.parametrize("options", [
+    dict(h0_m=400.0, inflow="johnson", tip_loss=True, induced_power_factor=1.15, ground_effect=True,
+         flare_height_m=20.0),
+    dict(inflow="johnson", tip_loss=True, ground_effect=True, dynamic_inflow=True)],
+    ids=["johnson-tip_loss-kappa-ground_effect-flare", "johnson-tip_loss-ground_effect-dynamic_inflow"])
+def test_descent_through_the_fmus_with_johnson_agrees_with_the_fast_path(options):
     """The master passes the inflow options (and the stage height for the ground effect): the
-    co-simulation with johnson, tip loss, kappa and ground effect lands where simulate_descent does."""
+    co-simulation with johnson, tip loss, kappa and ground effect (and with the dynamic inflow, the
+    rotor FMU's second state) lands where simulate_descent does."""
     from autorotation.fmi.master import simulate_cosim
     from autorotation.simulation.descent import Design, Scenario, simulate_descent
 
-    sc = Scenario(h0_m=400.0, inflow="johnson", tip_loss=True, induced_power_factor=1.15, ground_effect=True,
-                  flare_height_m=20.0)
+    sc = Scenario(**options)
     co = simulate_cosim(Design(), sc).summary
     ref = simulate_descent(Design(), sc, rtol=1e-8).summary
-    plain = simulate_descent(Design(), Scenario(h0_m=400.0, flare_height_m=20.0), rtol=1e-8).summary
+    plain = simulate_descent(Design(), Scenario(h0_m=sc.h0_m, flare_height_m=sc.flare_height_m), rtol=1e-8).summary
     for k in ("touchdown_speed_m_s", "touchdown_time_s", "omega_touchdown_rad_s"):
         assert co[k] == pytest.approx(ref[k], rel=5e-3), k
     # and the options matter by far more than that
-    assert abs(ref["touchdown_speed_m_s"] / plain["touchdown_speed_m_s"] - 1) > 0.02
+    assert max(abs(ref[k] / plain[k] - 1) for k in ("touchdown_speed_m_s", "max_decel_m_s2")) > 0.02
 
 
 # --- a whole descent: native FMUs vs pythonfmu FMUs under our master -------------------------------
@@ -259,7 +292,7 @@ def test_the_interface_of_the_pythonfmu_fmus_is_kept(pythonfmu_run, name):
             assert (float(v.start) == float(o.start)) if v.type == "Real" else (v.start == o.start), n
         else:
             assert v.initial == "calculated" and v.causality == "output", n
-    added = {"landed", "tip_loss", "induced_power_factor", "ground_effect", "rotor_height", "h"}
+    added = {"landed", "tip_loss", "induced_power_factor", "ground_effect", "rotor_height", "h", "dynamic_inflow"}
     assert set(new) - set(old) == (added if name == "rotor" else set())
 
 

@@ -82,7 +82,7 @@ def variables(component: str) -> list[Var]:
         ]
     if component == "rotor":
         geometry = RotorGeometry.create(4, 1.9213, 0.0926, 0.1, 20)
-        loads = ("V_c", "rho", "mu", "theta", "weight", "deployed", "landed")
+        loads = ("V_c", "rho", "mu", "theta", "weight", "deployed", "landed", "h")  # h: ground effect
         return [
             _p("nb", 0, "Integer", 4, "number of blades N_b [1]"),
             _p("radius", 1, "Real", 1.9213, "blade radius R [m]", "m"),
@@ -132,6 +132,9 @@ def variables(component: str) -> list[Var]:
                                                            "(ground effect) [m]", "m"),
             _i("h", 32, 3000.0, "height of the stage above the ground, used by the ground effect only "
                                 "(connect body.h) [m]", "m"),
+            _p("dynamic_inflow", 33, "Boolean", False, "one-state dynamic inflow: v_i becomes a state (0 at "
+                                                       "deployment) lagging the model's quasi-steady value "
+                                                       "with tau = 2 R / (3 pi v_h), integrated with omega [1]"),
         ]
     if component == "body":
         mass = STAGE_MASS_KG + m_rec

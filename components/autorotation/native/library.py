@@ -111,6 +111,8 @@ class NativeKernel:
                                                  ctypes.c_char_p, ctypes.c_size_t]
         lib.ar_api_rotor_dynamic_inflow.argtypes = [ctypes.c_void_p, ctypes.POINTER(ArRotor), ctypes.c_int] + [_P] * 9
         lib.ar_api_atmosphere.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int, _P, _P]
+        lib.ar_api_take_sweeps.restype = ctypes.c_long
+        lib.ar_api_take_sweeps.argtypes = [ctypes.c_void_p]
         lib.ar_api_stage_drag_area.restype = _D
         lib.ar_api_stage_drag_area.argtypes = [ctypes.c_void_p, _D, _D]
         lib.ar_api_body.argtypes = [ctypes.c_void_p, _D, _D, _D, _D, _D, _D, _P, _P]
@@ -163,6 +165,11 @@ class NativeKernel:
         self.lib.ar_api_rotor_dynamic_inflow(self._ctx, ctypes.byref(rotor), flat[0].size,
                                              *(_ptr(a) for a in flat), _ptr(out))
         return tuple(out[:, i].reshape(shape) for i in range(3))
+
+    def take_sweeps(self) -> int:
+        """Blade-element sweeps of this context's work area since the last call (the integration
+        of a descent counts there; its output table's rows do not)."""
+        return int(self.lib.ar_api_take_sweeps(self._ctx))
 
     def atmosphere(self, model, h) -> dict:
         h = np.ascontiguousarray(np.asarray(h, dtype=float).ravel())

@@ -71,7 +71,7 @@ class Scenario:
     atmosphere: str = "thesis"
     stage: Stage = field(default_factory=Stage)
     # inflow options (docs/inflow.md; all off = the paper's model)
-    tip_loss: bool = False              # Prandtl tip loss on the section lift
+    tip_loss: bool = False              # Prandtl tip loss in the momentum balance
     induced_power_factor: float = 1.0   # kappa of the 'johnson' inflow
     ground_effect: bool = False         # Cheeseman-Bennett factor on v_i near the ground
     rotor_height_m: float = STAGE_LENGTH_M  # rotor disk above the stage's lowest point (ground effect)

@@ -60,6 +60,7 @@ static int parameters(FmuInstance *fi, char *err, size_t n_err) {
 
 static void initialize(FmuInstance *fi) {
     V(omega) = V(omega0);
+    V(v_i) = 0.; /* the dynamic-inflow state starts at 0 (deployment) */
     V(rotor_deployed) = (V(deployed) != 0 || fi->start_time >= V(t_deploy)) ? 1. : 0.;
     V(m_recovery) = fi->rotor.m_recovery;
     V(I_rotor) = fi->rotor.inertia;
@@ -88,8 +89,11 @@ static int outputs(FmuInstance *fi, char *err, size_t n_err) {
         V(stalled_fraction) = 1.;
         return AR_OK;
     }
-    if (ar_rotor_performance(&fi->tables, &fi->work, &fi->rotor, V(V_c), V(omega), V(theta), V(rho), V(mu),
-                             V(weight), rotor_height(fi), &o) != AR_OK ||
+    if ((V(dynamic_inflow) != 0 ? /* v_i the state */
+         ar_rotor_performance_at(&fi->tables, &fi->work, &fi->rotor, V(V_c), V(omega), V(theta), V(rho), V(mu),
+                                 V(v_i), &o) :
+         ar_rotor_performance(&fi->tables, &fi->work, &fi->rotor, V(V_c), V(omega), V(theta), V(rho), V(mu),
+                              V(weight), rotor_height(fi), &o)) != AR_OK ||
         !(isfinite(o.thrust) && isfinite(o.torque) && isfinite(o.domega_dt) && isfinite(o.v_i) &&
           isfinite(o.U_P) && isfinite(o.CdR) && isfinite(o.lambda_axial) && isfinite(o.stalled_fraction))) {
         snprintf(err, n_err, "the rotor model has no finite solution at omega = %g rad/s", V(omega));
@@ -117,6 +121,47 @@ static int domega(FmuInstance *fi, double omega, double *rate, char *err, size_t
     return AR_OK;
 }
 
+/* the dynamic inflow: (d omega/dt, d v_i/dt) at the state (omega, v_i) (Rotor.dynamic_inflow_rate) */
+static int dynamic_rates(FmuInstance *fi, double omega, double v_i, double *domega, double *dvi,
+                         char *err, size_t n_err) {
+    double T, Q;
+    if (!isfinite(omega) || !isfinite(v_i)) {
+        snprintf(err, n_err, "the state (omega, v_i) became (%g, %g) inside the step; try a smaller step",
+                 omega, v_i);
+        return AR_ENUMERIC;
+    }
+    if (ar_rotor_dynamic_inflow(&fi->tables, &fi->work, &fi->rotor, V(V_c), v_i, omega, V(theta), V(rho), V(mu),
+                                V(weight), rotor_height(fi), &T, &Q, dvi) != AR_OK ||
+        !isfinite(*domega = ar_rotor_spin_rate(&fi->work, &fi->rotor, Q))) {
+        snprintf(err, n_err, "the rotor model has no finite solution at omega = %g rad/s, v_i = %g m/s; try a "
+                 "smaller step", omega, v_i);
+        return AR_ENUMERIC;
+    }
+    return AR_OK;
+}
+
+/* classical RK4 over the two states (omega, v_i), the same substeps as the omega-only scheme */
+static int step_dynamic(FmuInstance *fi, double dt, int n, char *err, size_t n_err) {
+    double w = V(omega), v = V(v_i), kw[4], kv[4];
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (dynamic_rates(fi, w, v, kw, kv, err, n_err) ||
+            dynamic_rates(fi, w + 0.5 * dt * kw[0], v + 0.5 * dt * kv[0], kw + 1, kv + 1, err, n_err) ||
+            dynamic_rates(fi, w + 0.5 * dt * kw[1], v + 0.5 * dt * kv[1], kw + 2, kv + 2, err, n_err) ||
+            dynamic_rates(fi, w + dt * kw[2], v + dt * kv[2], kw + 3, kv + 3, err, n_err))
+            return AR_ENUMERIC;
+        w = w + dt / 6.0 * (kw[0] + 2.0 * kw[1] + 2.0 * kw[2] + kw[3]);
+        v = v + dt / 6.0 * (kv[0] + 2.0 * kv[1] + 2.0 * kv[2] + kv[3]);
+    }
+    if (!isfinite(w) || !isfinite(v)) {
+        snprintf(err, n_err, "the state (omega, v_i) became (%g, %g); try a smaller step", w, v);
+        return AR_ENUMERIC;
+    }
+    V(omega) = w;
+    V(v_i) = v;
+    return AR_OK;
+}
+
 static int step(FmuInstance *fi, double t, double h, char *err, size_t n_err) {
     double t_end = t + h, t_on, y, dt, k1, k2, k3, k4;
     int n, i;
@@ -133,6 +178,11 @@ static int step(FmuInstance *fi, double t, double h, char *err, size_t n_err) {
                      "(the documented bound): shorten the step or raise dt_internal", h, FMU_MAX_SUBSTEPS,
                      V(dt_internal));
             return AR_EINPUT;
+        }
+        if (V(dynamic_inflow) != 0) {
+            if (step_dynamic(fi, dt, n, err, n_err) != AR_OK) return AR_ENUMERIC;
+            V(rotor_deployed) = 1.;
+            return AR_OK;
         }
         for (i = 0; i < n; ++i) { /* autorotation.fmi.fmu_support.rk4, same operations */
             if (domega(fi, y, &k1, err, n_err) || domega(fi, y + 0.5 * dt * k1, &k2, err, n_err) ||

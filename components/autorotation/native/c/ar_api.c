@@ -130,5 +130,11 @@ int ar_api_descent_batch(ArContext *c, int n, const double *nb, const double *ra
                             n_threads, summary);
 }
 
+long ar_api_take_sweeps(ArContext *c) {
+    long n = c->work.n_sweeps;
+    c->work.n_sweeps = 0;
+    return n;
+}
+
 int ar_api_sizeof_scenario(void) { return (int)sizeof(ArScenario); }
 int ar_api_sizeof_descent_result(void) { return (int)sizeof(ArDescentResult); }

@@ -55,6 +55,8 @@ void ar_api_descent_free(ArDescentResult *out);
 int ar_api_descent_batch(ArContext *c, int n, const double *nb, const double *radius, const double *chord,
                          const double *theta, double root_cutout, int n_sections, int inflow,
                          const ArScenario *s, int n_threads, double *summary);
+/* the blade-element sweeps counted in the context's work area since the last call (benchmarks) */
+long ar_api_take_sweeps(ArContext *c);
 /* sizeof of the structs, so that a caller can check its layouts */
 int ar_api_sizeof_scenario(void);
 int ar_api_sizeof_descent_result(void);

@@ -173,6 +173,7 @@ int ar_rotor_thrust_torque(const ArTables *t, ArWork *wk, const ArRotor *r, doub
     const double *in[10];
     double *out[5];
     int j;
+    ++wk->n_sweeps;
     in[0] = &U_P; in[1] = &omega; in[2] = &theta; in[3] = &rho; in[4] = &mu;
     in[5] = &r->nb; in[6] = &r->chord; in[7] = &x; in[8] = &r->dx; in[9] = t->polar;
     for (j = 0; j < r->n_sections; ++j) {

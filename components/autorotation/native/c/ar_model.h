@@ -42,6 +42,7 @@ typedef struct {
     double *res[AR_SZ_RES];
     long long int iw[AR_SZ_IW];
     double *w; /* AR_SZ_W doubles, heap */
+    long n_sweeps; /* blade-element sweeps (ar_rotor_thrust_torque calls) through this work area */
 } ArWork;
 
 int ar_work_init(ArWork *wk);

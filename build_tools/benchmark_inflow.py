@@ -14,7 +14,7 @@ this one run (timings depend on the machine and its load; the ratios are the poi
    ``Rotor.performance`` (cold: the bracketed solve every time, plus the stall-lookup sweep of the
    outputs) per call, with its blade-element sweeps per call;
 2. along the GA descent (3000 m, the default scenario): the compiled descent's cost per rate
-   evaluation (best of 5 wall times of the C descent / rate evaluations, the output table left out:
+   evaluation (best of 20 wall times of the C descent / rate evaluations, the output table left out:
    output_dt = 1000 s) and its sweeps per rate evaluation (the root warm-started from the previous
    evaluation's), next to numpy's (simulate_descent, LSODA) per rate evaluation.  The tip-loss
    area is a second, cheaper loop over the sections (Prandtl's F), not counted as a sweep.
@@ -99,7 +99,7 @@ def descent_table(with_numpy):
         r = native.run(Design(), sc, 1e-5, 1e3)  # the C descent alone (no Python summary)
         n = r["n_rhs"]
         sweeps = k.take_sweeps() / n
-        tc = min(per_call(lambda: native.run(Design(), sc, 1e-5, 1e3), 1) for _ in range(5))  # best of 5
+        tc = min(per_call(lambda: native.run(Design(), sc, 1e-5, 1e3), 1) for _ in range(20))  # best of 20
         per = tc / n
         base = base or per
         npy = ""

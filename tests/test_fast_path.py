@@ -196,20 +196,23 @@ def test_batch_equals_single_compiled_descents_and_threads_do_not_matter():
         assert one["touchdown_time_s"][i] == s["touchdown_time_s"]
 
 
-def test_warm_started_momentum_inflow_equals_the_numpy_solver():
+@pytest.mark.parametrize("inflow, options", [("momentum", {}), ("johnson", dict(tip_loss=True)),
+                                             ("johnson", dict(induced_power_factor=1.15))])
+def test_warm_started_momentum_inflow_equals_the_numpy_solver(inflow, options):
     """Along a descent trajectory (consecutive points, the case the warm start is for) and on
-    scattered points (bad guesses, falls back to the bracket), v_i equals numpy's to 1e-10."""
+    scattered points (bad guesses, falls back to the bracket), v_i equals numpy's to 1e-10; the
+    two-sided models (johnson, tip loss) warm-start too."""
     k = native.kernel()
-    d, sc = Design(), Scenario(inflow="momentum")
+    d, sc = Design(), Scenario(inflow=inflow, **options)
     tb = simulate_descent(d, sc, backend="native").table
     on = tb["deployed"] > 0
     pts = [tb[c][on] for c in ("v", "omega", "theta", "rho", "mu")]
     from autorotation.simulation.descent import DescentModel
     model = DescentModel(d.geometry(), sc)
     weight = model.mass_kg * tb["g"][on]
-    rotor = k.rotor(d.nb, d.radius_m, d.chord_m, d.root_cutout_m, d.n_sections, "momentum")
+    rotor = k.rotor(d.nb, d.radius_m, d.chord_m, d.root_cutout_m, d.n_sections, inflow, **options)
     ref = Rotor(RotorGeometry.create(d.nb, d.radius_m, d.chord_m, d.root_cutout_m, d.n_sections),
-                "momentum").performance(*pts, weight)
+                inflow, **options).performance(*pts, weight)
     warm, (n_warm, n_cold) = k.rotor_performance_warm(rotor, *pts, weight)
     assert n_warm > 0.95 * len(weight)  # the warm route is the one taken along a trajectory
     np.testing.assert_allclose(warm["v_i"], ref["v_i"], rtol=0, atol=1e-10)
@@ -218,9 +221,23 @@ def test_warm_started_momentum_inflow_equals_the_numpy_solver():
     scattered = (rng.uniform(-5, 40, n), rng.uniform(0, 100, n), rng.uniform(-0.3, 0.3, n),
                  rng.uniform(0.3, 1.3, n), np.full(n, 1.75e-5), rng.uniform(100, 1500, n))
     ref2 = Rotor(RotorGeometry.create(d.nb, d.radius_m, d.chord_m, d.root_cutout_m, d.n_sections),
-                 "momentum").performance(*scattered)
+                 inflow, **options).performance(*scattered)
     warm2, _ = k.rotor_performance_warm(rotor, *scattered)
-    np.testing.assert_allclose(warm2["v_i"], ref2["v_i"], rtol=0, atol=1e-10)
+    same = np.abs(warm2["v_i"] - ref2["v_i"]) <= 1e-10
+    if inflow == "momentum":
+        assert same.all()
+    else:
+        # Johnson's curve can have three fixed points (its VRS peak; seen here with kappa 1.15 at
+        # positive pitch): from a guess far away the secant may take another root than the cold
+        # bracket.  Every warm v_i is a fixed point all the same, and such points are rare.
+        ref_rotor = Rotor(RotorGeometry.create(d.nb, d.radius_m, d.chord_m, d.root_cutout_m, d.n_sections),
+                          inflow, **options)
+        V, w, th, rho, mu, W = scattered
+        U_P = V - warm2["v_i"]
+        T, _ = ref_rotor.thrust_torque(U_P, w, th, rho, mu)
+        fixed = warm2["v_i"] - ref_rotor.inflow_curve(V, T, rho, W, ref_rotor.momentum_area(U_P, w))
+        assert np.abs(fixed).max() < 1e-9
+        assert same.mean() > 0.98
 
 
 def test_without_a_compiler_one_warning_and_the_numpy_path(tmp_path):

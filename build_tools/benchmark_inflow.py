@@ -7,7 +7,8 @@ The issue's target: the new model costs no more than 2x the paper inflow per rot
 ``paper`` is closed form (one blade-element sweep); ``momentum`` and ``johnson`` are thrust-consistent
 (a root solve: ~10-20 sweeps from a cold bracket, 2-3 warm-started from the previous root); the
 dynamic inflow makes v_i a state (one sweep, no solve).  Two tables, every figure measured in
-this one run (timings depend on the machine and its load; the ratios are the point):
+this one run (timings depend on the machine and its load; the ratios are the point; the compiled
+figures are the best of 20 rounds that run every case in turn):
 
 1. one rotor at one operating point (V_c 12 m/s, omega 60 rad/s, theta -2.8 deg): numpy's
    ``Rotor.loads`` (one call; and N designs in one vectorised call), the kernel's
@@ -47,6 +48,16 @@ def label(model, opts):
     return model + "".join(f" +{k}" + (f" {v}" if not isinstance(v, bool) else "") for k, v in opts.items())
 
 
+def interleaved_best(fns, rounds):
+    """Best time of each callable over ``rounds`` rounds that run all of them in turn (a burst of
+    load on the shared machine then hits every case alike, not one)."""
+    best = [math.inf] * len(fns)
+    for _ in range(rounds):
+        for i, fn in enumerate(fns):
+            best[i] = min(best[i], per_call(fn, 1))
+    return best
+
+
 def rotor_table(repeat, n):
     k = native.kernel()
     one = RotorGeometry.create(4, 1.9213, 0.0926, 0.1, 20)
@@ -55,11 +66,7 @@ def rotor_table(repeat, n):
     V, w, th, rho, mu, W = 12.0, 60.0, math.radians(-2.8), 1.2, 1.8e-5, 300.0
     m = 2000  # points per compiled call (the ctypes overhead spread over them)
     pts = [np.full(m, x) for x in (V, w, th, rho, mu, W)]
-    print("One rotor evaluation (4 blades, 20 sections, V_c 12 m/s, omega 60 rad/s):\n")
-    print(f"| model | numpy, one rotor [us] | x paper | numpy, {n} rotors [ms] | x paper "
-          "| compiled, cold [us] | x paper | compiled sweeps |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
-    base = None
+    rows, compiled = [], []
     for model, opts in CASES:
         dyn = opts.get("dynamic_inflow", False)
         ropts = {key: v for key, v in opts.items() if key != "dynamic_inflow"}
@@ -71,47 +78,50 @@ def rotor_table(repeat, n):
             t1 = per_call(lambda: r1.dynamic_inflow_rate(V, 1.0, w, th, rho, mu, W, h), repeat)
             tn = per_call(lambda: rn.dynamic_inflow_rate(V, 1.0, w, th, rho, mu, W, h), max(repeat // 20, 3))
             vis = np.full(m, 1.0)
-            k.take_sweeps()
-            tc = per_call(lambda: k.rotor_dynamic_inflow(cr, pts[0], vis, *pts[1:], height=hs), 20) / m
+            fc = (lambda cr=cr, hs=hs, vis=vis: k.rotor_dynamic_inflow(cr, pts[0], vis, *pts[1:], height=hs))
         else:
             t1 = per_call(lambda: r1.loads(V, w, th, rho, mu, W, h), repeat)
             tn = per_call(lambda: rn.loads(V, w, th, rho, mu, W, h), max(repeat // 20, 3))
-            k.take_sweeps()
-            tc = per_call(lambda: k.rotor_performance(cr, *pts, height=hs), 20) / m
-        sweeps = k.take_sweeps() / (21 * m)
-        base = base or (t1, tn, tc)
-        print(f"| {label(model, opts)} | {t1 * 1e6:.0f} | {t1 / base[0]:.1f} | {tn * 1e3:.1f} | "
-              f"{tn / base[1]:.1f} | {tc * 1e6:.2f} | {tc / base[2]:.1f} | {sweeps:.1f} |")
+            fc = (lambda cr=cr, hs=hs: k.rotor_performance(cr, *pts, height=hs))
+        k.take_sweeps()
+        fc()
+        rows.append((label(model, opts), t1, tn, k.take_sweeps() / m))
+        compiled.append(fc)
+    tcs = [t / m for t in interleaved_best(compiled, 20)]
+    print("One rotor evaluation (4 blades, 20 sections, V_c 12 m/s, omega 60 rad/s):\n")
+    print(f"| model | numpy, one rotor [us] | x paper | numpy, {n} rotors [ms] | x paper "
+          "| compiled, cold [us] | x paper | compiled sweeps |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    b1, bn, bc = rows[0][1], rows[0][2], tcs[0]
+    for (name, t1, tn, sweeps), tc in zip(rows, tcs):
+        print(f"| {name} | {t1 * 1e6:.0f} | {t1 / b1:.1f} | {tn * 1e3:.1f} | {tn / bn:.1f} | "
+              f"{tc * 1e6:.2f} | {tc / bc:.1f} | {sweeps:.1f} |")
 
 
 def descent_table(with_numpy):
     k = native.kernel()
-    print("\nAlong the GA descent (3000 m, default scenario; compiled at rtol 1e-5, numpy LSODA at "
-          "rtol 1e-5):\n")
-    print("| model | compiled [us / rate eval] | x paper | sweeps / rate eval | rate evals | touchdown [m/s] "
-          "| numpy [us / rate eval] | numpy / compiled |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
-    base = None
+    runs, info = [], []
     for model, opts in CASES:
         sc = Scenario(inflow=model, **opts).validate()
         native.run(Design(), sc, 1e-5, 1e3)  # warm up
         k.take_sweeps()
         r = native.run(Design(), sc, 1e-5, 1e3)  # the C descent alone (no Python summary)
-        n = r["n_rhs"]
-        sweeps = k.take_sweeps() / n
-        tc = min(per_call(lambda: native.run(Design(), sc, 1e-5, 1e3), 1) for _ in range(20))  # best of 20
-        per = tc / n
-        base = base or per
-        npy = ""
+        info.append((label(model, opts), sc, r["n_rhs"], k.take_sweeps() / r["n_rhs"], r["table"]["v"][-1]))
+        runs.append(lambda sc=sc: native.run(Design(), sc, 1e-5, 1e3))
+    per = [t / row[2] for t, row in zip(interleaved_best(runs, 20), info)]
+    print("\nAlong the GA descent (3000 m, default scenario; compiled at rtol 1e-5, numpy LSODA at "
+          "rtol 1e-5):\n")
+    print("| model | compiled [us / rate eval] | x paper | sweeps / rate eval | rate evals | touchdown [m/s] "
+          "| numpy [us / rate eval] | numpy / compiled |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for (name, sc, n, sweeps, v_td), p in zip(info, per):
+        npy = "- | -"
         if with_numpy:
             t0 = time.perf_counter()
             rr = simulate_descent(Design(), sc, backend="numpy")
             tp = (time.perf_counter() - t0) / rr.summary["n_rhs_evaluations"]
-            npy = f"{tp * 1e6:.0f} | {tp / per:.0f}"
-        else:
-            npy = "- | -"
-        print(f"| {label(model, opts)} | {per * 1e6:.2f} | {per / base:.1f} | {sweeps:.2f} | {n} | "
-              f"{r['table']['v'][-1]:.3f} | {npy} |")
+            npy = f"{tp * 1e6:.0f} | {tp / p:.0f}"
+        print(f"| {name} | {p * 1e6:.2f} | {p / per[0]:.1f} | {sweeps:.2f} | {n} | {v_td:.3f} | {npy} |")
 
 
 def main(argv=None):

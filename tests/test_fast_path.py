@@ -95,15 +95,54 @@ def test_off_standard_day_and_mass_dispersion_equal_numpy(atmosphere, dT, mass_f
     """The dispersion options (ISA+dT day, recovery-mass factor) in the kernel: the same summary as
     numpy, and they change it (a hot, light descent is not the nominal one)."""
     sc = Scenario(atmosphere=atmosphere, temperature_offset_K=dT, mass_factor=mass_factor,
-                  flare_height_m=20.0)
+                  flare_height_m=20.0, h0_m=400.0)
     fast = simulate_descent(Design(), sc, rtol=RTOL_NATIVE, backend="native")
     assert fast.summary["n_rhs_evaluations"] != simulate_descent(Design(), sc, backend="numpy").summary[
         "n_rhs_evaluations"]  # really the compiled path
     _compare(fast, simulate_descent(Design(), sc, rtol=RTOL_NUMPY["paper"], backend="numpy"))
-    nominal = simulate_descent(Design(), Scenario(atmosphere=atmosphere, flare_height_m=20.0),
+    nominal = simulate_descent(Design(), Scenario(atmosphere=atmosphere, flare_height_m=20.0, h0_m=400.0),
                                rtol=RTOL_NATIVE, backend="native").summary
     assert fast.summary["total_mass_kg"] == pytest.approx(nominal["total_mass_kg"] * mass_factor, rel=1e-15)
     assert abs(fast.summary["touchdown_time_s"] / nominal["touchdown_time_s"] - 1) > 1e-3
+
+
+# the inflow options in the kernel: a 150 m descent (deployment transient, steady descent, flare,
+# touchdown) keeps the numpy references (LSODA at rtol 1e-10, a root solve per rate evaluation) to
+# ~30 s each
+OPTION_CASES = {
+    "johnson-flare": dict(inflow="johnson", flare_height_m=20.0),
+    "johnson-tip_loss": dict(inflow="johnson", tip_loss=True),
+    "johnson-tip_loss-kappa1.15": dict(inflow="johnson", tip_loss=True, induced_power_factor=1.15),
+    "johnson-ground_effect-flare": dict(inflow="johnson", ground_effect=True, flare_height_m=20.0),
+    "paper-ground_effect": dict(inflow="paper", ground_effect=True),
+    # the dynamic inflow (v_i a 4th state, no root solve: cheap in numpy too, so a longer descent)
+    "dynamic-paper": dict(inflow="paper", dynamic_inflow=True, h0_m=400.0),
+    "dynamic-johnson-tip_loss-ground_effect-flare": dict(inflow="johnson", tip_loss=True, ground_effect=True,
+                                                         dynamic_inflow=True, flare_height_m=20.0, h0_m=400.0),
+}
+
+
+@pytest.mark.parametrize("case", list(OPTION_CASES))
+def test_inflow_option_summary_equals_numpy(case):
+    sc = Scenario(**{"h0_m": 150.0, **OPTION_CASES[case]})
+    fast = simulate_descent(Design(), sc, rtol=RTOL_NATIVE, backend="native")
+    ref = simulate_descent(Design(), sc, rtol=1e-10, backend="numpy")
+    _compare(fast, ref)
+
+
+def test_dynamic_inflow_state_is_in_the_table_and_lags_the_quasi_steady_inflow():
+    """With the dynamic inflow v_i is the 4th state: 0 at the deployment, then rising over ~tau
+    (0.1 s) towards the quasi-steady value; the table's v_i is the numpy state's to 1e-6."""
+    sc = Scenario(h0_m=400.0, inflow="johnson", dynamic_inflow=True)
+    fast = simulate_descent(Design(), sc, rtol=1e-10, backend="native").table
+    ref = simulate_descent(Design(), sc, rtol=1e-10, backend="numpy").table
+    quasi = simulate_descent(Design(), Scenario(h0_m=400.0, inflow="johnson"), rtol=1e-10).table
+    on = fast["deployed"] > 0
+    i0 = int(np.argmax(on))
+    assert fast["v_i"][i0] == 0.0 and quasi["v_i"][i0] != 0.0
+    np.testing.assert_allclose(fast["v_i"], ref["v_i"], rtol=0, atol=1e-6 * np.max(np.abs(ref["v_i"])))
+    with pytest.raises(ValueError, match="dynamic"):
+        simulate_batch([4], [1.9213], [0.0926], [-0.049], scenario=sc, backend="native")
 
 
 def test_table_rows_are_the_numpy_outputs_at_the_same_states():
@@ -174,20 +213,23 @@ def test_batch_equals_single_compiled_descents_and_threads_do_not_matter():
         assert one["touchdown_time_s"][i] == s["touchdown_time_s"]
 
 
-def test_warm_started_momentum_inflow_equals_the_numpy_solver():
+@pytest.mark.parametrize("inflow, options", [("momentum", {}), ("johnson", dict(tip_loss=True)),
+                                             ("johnson", dict(induced_power_factor=1.15))])
+def test_warm_started_momentum_inflow_equals_the_numpy_solver(inflow, options):
     """Along a descent trajectory (consecutive points, the case the warm start is for) and on
-    scattered points (bad guesses, falls back to the bracket), v_i equals numpy's to 1e-10."""
+    scattered points (bad guesses, falls back to the bracket), v_i equals numpy's to 1e-10; the
+    two-sided models (johnson, tip loss) warm-start too."""
     k = native.kernel()
-    d, sc = Design(), Scenario(inflow="momentum")
+    d, sc = Design(), Scenario(inflow=inflow, **options)
     tb = simulate_descent(d, sc, backend="native").table
     on = tb["deployed"] > 0
     pts = [tb[c][on] for c in ("v", "omega", "theta", "rho", "mu")]
     from autorotation.simulation.descent import DescentModel
     model = DescentModel(d.geometry(), sc)
     weight = model.mass_kg * tb["g"][on]
-    rotor = k.rotor(d.nb, d.radius_m, d.chord_m, d.root_cutout_m, d.n_sections, "momentum")
+    rotor = k.rotor(d.nb, d.radius_m, d.chord_m, d.root_cutout_m, d.n_sections, inflow, **options)
     ref = Rotor(RotorGeometry.create(d.nb, d.radius_m, d.chord_m, d.root_cutout_m, d.n_sections),
-                "momentum").performance(*pts, weight)
+                inflow, **options).performance(*pts, weight)
     warm, (n_warm, n_cold) = k.rotor_performance_warm(rotor, *pts, weight)
     assert n_warm > 0.95 * len(weight)  # the warm route is the one taken along a trajectory
     np.testing.assert_allclose(warm["v_i"], ref["v_i"], rtol=0, atol=1e-10)
@@ -196,9 +238,23 @@ def test_warm_started_momentum_inflow_equals_the_numpy_solver():
     scattered = (rng.uniform(-5, 40, n), rng.uniform(0, 100, n), rng.uniform(-0.3, 0.3, n),
                  rng.uniform(0.3, 1.3, n), np.full(n, 1.75e-5), rng.uniform(100, 1500, n))
     ref2 = Rotor(RotorGeometry.create(d.nb, d.radius_m, d.chord_m, d.root_cutout_m, d.n_sections),
-                 "momentum").performance(*scattered)
+                 inflow, **options).performance(*scattered)
     warm2, _ = k.rotor_performance_warm(rotor, *scattered)
-    np.testing.assert_allclose(warm2["v_i"], ref2["v_i"], rtol=0, atol=1e-10)
+    same = np.abs(warm2["v_i"] - ref2["v_i"]) <= 1e-10
+    if inflow == "momentum":
+        assert same.all()
+    else:
+        # Johnson's curve can have three fixed points (its VRS peak; seen here with kappa 1.15 at
+        # positive pitch): from a guess far away the secant may take another root than the cold
+        # bracket.  Every warm v_i is a fixed point all the same, and such points are rare.
+        ref_rotor = Rotor(RotorGeometry.create(d.nb, d.radius_m, d.chord_m, d.root_cutout_m, d.n_sections),
+                          inflow, **options)
+        V, w, th, rho, mu, W = scattered
+        U_P = V - warm2["v_i"]
+        T, _ = ref_rotor.thrust_torque(U_P, w, th, rho, mu)
+        fixed = warm2["v_i"] - ref_rotor.inflow_curve(V, T, rho, W, ref_rotor.momentum_area(U_P, w))
+        assert np.abs(fixed).max() < 1e-9
+        assert same.mean() > 0.98
 
 
 def test_without_a_compiler_one_warning_and_the_numpy_path(tmp_path):

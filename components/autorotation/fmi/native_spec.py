@@ -84,15 +84,17 @@ def variables(component: str) -> list[Var]:
         ]
     if component == "rotor":
         geometry = RotorGeometry.create(4, 1.9213, 0.0926, 0.1, 20)
-        loads = ("V_c", "rho", "mu", "theta", "weight", "deployed", "landed")
+        loads = ("V_c", "rho", "mu", "theta", "weight", "deployed", "landed", "h")  # h: ground effect
         return [
             _p("nb", 0, "Integer", 4, "number of blades N_b [1]"),
             _p("radius", 1, "Real", 1.9213, "blade radius R [m]", "m"),
             _p("chord", 2, "Real", 0.0926, "blade chord c [m]", "m"),
             _p("root_cutout", 3, "Real", 0.1, "root cut-out radius, BET sections start there [m]", "m"),
             _p("n_sections", 4, "Integer", 20, "BET blade elements per blade (1..1000) [1]"),
-            _p("inflow", 5, "String", "paper", "inflow model: 'paper' (v_h from the weight) or "
-                                               "'momentum' (v_h from the BET thrust) [1]"),
+            _p("inflow", 5, "String", "paper", "inflow model: 'paper' (v_h from the weight), "
+                                               "'momentum' (v_h from the BET thrust) or 'johnson' "
+                                               "(W. Johnson's empirical curve, v_h from the BET thrust "
+                                               "of either sign) [1]"),
             _p("omega0", 6, "Real", 0.0, "rotor speed at deployment [rad/s]", "rad/s"),
             _p("t_deploy", 7, "Real", 3.09, "deployment time, the rotor deploys when time >= t_deploy [s]", "s"),
             _p("dt_internal", 8, "Real", 0.05, "largest RK4 substep of the omega integration "
@@ -121,6 +123,20 @@ def variables(component: str) -> list[Var]:
                "kg.m2", variability="discrete"),
             _i("landed", 27, False, "the stage has landed (connect body.touched_down): while true the rotor is "
                                     "parked, omega held and the loads 0 [1]", "1", "Boolean"),
+            # inflow options (docs/inflow.md), all off by default
+            _p("tip_loss", 28, "Boolean", False, "Prandtl's tip loss in the momentum balance ('momentum' "
+                                                 "and 'johnson' inflow only) [1]"),
+            _p("induced_power_factor", 29, "Real", 1.0, "induced-power factor kappa of the 'johnson' "
+                                                        "inflow, in [1, 2] [1]"),
+            _p("ground_effect", 30, "Boolean", False, "Cheeseman-Bennett ground effect on v_i at the rotor "
+                                                      "height h + rotor_height (needs the input h) [1]"),
+            _p("rotor_height", 31, "Real", STAGE_LENGTH_M, "rotor disk above the stage's lowest point "
+                                                           "(ground effect) [m]", "m"),
+            _i("h", 32, 3000.0, "height of the stage above the ground, used by the ground effect only "
+                                "(connect body.h) [m]", "m"),
+            _p("dynamic_inflow", 33, "Boolean", False, "one-state dynamic inflow: v_i becomes a state (0 at "
+                                                       "deployment) lagging the model's quasi-steady value "
+                                                       "with tau = 2 R / (3 pi v_h), integrated with omega [1]"),
         ]
     if component == "body":
         mass = STAGE_MASS_KG + m_rec

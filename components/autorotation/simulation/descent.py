@@ -71,7 +71,7 @@ class Scenario:
     atmosphere: str = "thesis"
     stage: Stage = field(default_factory=Stage)
     # inflow options (docs/inflow.md; all off = the paper's model)
-    tip_loss: bool = False              # Prandtl tip loss on the section lift
+    tip_loss: bool = False              # Prandtl tip loss in the momentum balance
     induced_power_factor: float = 1.0   # kappa of the 'johnson' inflow
     ground_effect: bool = False         # Cheeseman-Bennett factor on v_i near the ground
     rotor_height_m: float = STAGE_LENGTH_M  # rotor disk above the stage's lowest point (ground effect)
@@ -252,20 +252,6 @@ def _check_tolerance(rtol):
 BACKENDS = ("auto", "native", "numpy")
 
 
-def _scenario_needs_numpy(sc) -> str | None:
-    """Why the compiled kernel cannot run scenario ``sc`` (None if it can): the inflow options
-    beyond the paper's models (johnson, tip loss, ground effect, dynamic inflow, kappa) exist in the
-    numpy core only so far (the dispersion options, temperature offset and mass factor, are in the
-    kernel)."""
-    if sc.inflow not in ("paper", "momentum"):
-        return f"the {sc.inflow!r} inflow"
-    for name, default in (("tip_loss", False), ("ground_effect", False), ("dynamic_inflow", False),
-                          ("induced_power_factor", 1.0)):
-        if getattr(sc, name, default) != default:
-            return f"{name}={getattr(sc, name)!r}"
-    return None
-
-
 def _use_native(backend, nb, n_sections, numpy_only_reason=None) -> bool:
     """Whether to take the compiled path: ``backend`` "numpy" never, "auto" (default) and "native"
     when it is available here (a warning once otherwise, :func:`autorotation.native.descent.available`),
@@ -313,7 +299,7 @@ def simulate_descent(design: Design = Design(), scenario: Scenario = Scenario(),
         raise ValueError(f"output_dt must be > 0 s, got {output_dt!r}")
     geom = design.geometry()
     reason = ("a theta_schedule" if theta_schedule is not None else
-              f"method={method!r}" if method is not None else _scenario_needs_numpy(scenario))
+              f"method={method!r}" if method is not None else None)
     if _use_native(backend, design.nb, design.n_sections, reason):
         return _simulate_descent_native(design, scenario.validate(), rtol, output_dt)
     method = "LSODA" if method is None else method
@@ -483,12 +469,12 @@ def simulate_batch(nb, radius_m, chord_m, theta_rad, scenario: Scenario = Scenar
     nb_a, R, c, th = (np.array(a) for a in arrs)
     check_theta(th, "theta")
     geom = RotorGeometry.create(nb_a, R, c, np.full_like(R, root_cutout_m), n_sections)
-    if _use_native(backend, nb_a, n_sections, _scenario_needs_numpy(scenario)):
+    _no_dynamic_inflow(scenario, "simulate_batch")
+    if _use_native(backend, nb_a, n_sections):
         return _simulate_batch_native(nb_a, R, c, th, scenario.validate(), rtol, root_cutout_m, n_sections,
                                       threads)
     model = DescentModel(geom, scenario)
     sc = model.scenario
-    _no_dynamic_inflow(sc, "simulate_batch")
     n = R.shape[0]
 
     # free fall, all designs together

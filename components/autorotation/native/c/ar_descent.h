@@ -36,6 +36,12 @@ typedef struct {
     int table_threads;             /* threads evaluating the output table's rows (<= 1: this one) */
     double temperature_offset;     /* K: an ISA+dT day on the atmosphere model (0: the model) */
     double mass_factor;            /* total mass = (stage_mass + recovery mass) x mass_factor */
+    /* inflow options of Scenario (applied to the rotor by ar_rotor_set_options) */
+    int tip_loss;                  /* Prandtl's tip loss in the momentum balance */
+    double induced_power_factor;   /* kappa of the johnson inflow, [1, 2] */
+    int ground_effect;             /* Cheeseman-Bennett factor at z = max(h, 0) + rotor_height */
+    double rotor_height;           /* m, rotor disk above the stage's lowest point */
+    int dynamic_inflow;            /* v_i a 4th state (one-state dynamic inflow), 0 at deployment */
 } ArScenario;
 
 typedef struct {

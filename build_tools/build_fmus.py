@@ -42,6 +42,7 @@ from __future__ import annotations
 import argparse
 import concurrent.futures
 import hashlib
+import re
 import shutil
 import struct
 import subprocess
@@ -421,6 +422,22 @@ def check(out_dir: Path) -> list[str]:
     return stale
 
 
+DOC = ROOT / "docs" / "fmi.md"
+
+
+def render_docs(text: str) -> str:
+    """docs/fmi.md with its variable tables (between ``<!-- BEGIN GENERATED: variables-<fmu> -->`` and
+    ``<!-- END GENERATED: ... -->``) rendered from native_spec, the source of the model descriptions."""
+    from autorotation.fmi import native_spec
+
+    for c in native_spec.COMPONENTS:
+        pat = re.compile(rf"(<!-- BEGIN GENERATED: variables-{c} -->\n).*?(<!-- END GENERATED: variables-{c} -->)", re.S)
+        if not pat.search(text):
+            raise SystemExit(f"docs/fmi.md has no block variables-{c} (add the BEGIN/END GENERATED markers)")
+        text = pat.sub(lambda m: m.group(1) + native_spec.markdown_table(c) + "\n" + m.group(2), text)
+    return text
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT,
@@ -439,9 +456,13 @@ def main(argv=None) -> int:
             print(f"stale FMUs in {args.out} (run python build_tools/build_fmus.py): " + ", ".join(stale),
                   file=sys.stderr)
             return 1
+        if render_docs(DOC.read_text()) != DOC.read_text():
+            print("docs/fmi.md: variable tables stale (run python build_tools/build_fmus.py)", file=sys.stderr)
+            return 1
         print(f"{args.out}: up to date ({time.perf_counter() - t0:.1f} s)")
         return 0
     build_all(args.out)
+    DOC.write_text(render_docs(DOC.read_text()))
     if args.python:
         build_python(args.python_out)
     print(f"total {time.perf_counter() - t0:.1f} s")

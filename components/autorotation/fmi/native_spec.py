@@ -174,3 +174,30 @@ def variables(component: str) -> list[Var]:
 
 
 COMPONENTS = ("atmosphere", "rotor", "body")
+
+
+def _text(x) -> str:
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    return f"{x:g}" if isinstance(x, float) else str(x)
+
+
+def markdown_table(component: str) -> str:
+    """The variables of one native FMU as the markdown table of docs/fmi.md (build_tools/build_fmus.py
+    writes it there; tests/test_fmus.py checks it is current): name, value reference, causality,
+    variability, type, unit, start (or "calculated" with the C table's value at the defaults),
+    the inputs an output depends on, and the description without its trailing unit."""
+    rows = ["| name | VR | causality | variability | type | unit | start / initial | depends on (outputs) | "
+            "description |", "| --- | ---: | --- | --- | --- | --- | --- | --- | --- |"]
+    for v in variables(component):
+        if v.causality == "output" and v.initial == "calculated":
+            start = f"calculated ({_text(v.value0)}" + (" at the defaults)" if v.type == "Real" else ")")
+        else:
+            start = _text(v.start)
+            if v.unit == "rad" and isinstance(v.start, float):
+                start += f" ({math.degrees(v.start):g} deg)"
+        deps = "-" if v.causality != "output" else (", ".join(v.deps) if v.deps else "none (state)")
+        desc = v.description.rsplit(" [", 1)[0].replace("|", "\\|")
+        rows.append(f"| {v.name} | {v.vr} | {v.causality} | {v.variability} | {v.type} | {v.unit} | {start} | "
+                    f"{deps} | {desc} |")
+    return "\n".join(rows)

@@ -1,4 +1,5 @@
-"""Tests of the NACA 0012 polar database (autorotation.physics.polars, build_tools/build_polars.py)."""
+"""Tests of the NACA 0012 and NACA 0015 polar databases (autorotation.physics.polars,
+build_tools/build_polars.py)."""
 import importlib.util
 from pathlib import Path
 
@@ -260,3 +261,88 @@ def test_data_file_not_stale(build, tmp_path):
         assert sorted(on_disk.files) == sorted(fresh.files)
         for key in fresh.files:
             np.testing.assert_array_equal(on_disk[key], fresh[key], err_msg=f"{key} is stale: rerun build_tools/build_polars.py")
+
+
+# --- the NACA 0015 database (NeuralFoil below the stall; build_polars.py --airfoil naca0015) ---
+NPZ_0015 = NPZ.with_name("naca0015_polar.npz")
+
+
+@pytest.fixture(scope="module")
+def polar_0015():
+    from autorotation.physics.polars import packaged_polar
+
+    return packaged_polar("naca0015")
+
+
+def _slope_per_rad(polar, lo_deg, hi_deg, cols):
+    k = (polar.alpha_deg >= lo_deg) & (polar.alpha_deg <= hi_deg)
+    return np.polyfit(polar.alpha_deg[k], polar.cl[k][:, cols], 1)[0] * 180 / np.pi
+
+
+def test_naca0015_same_grid_and_symmetric(polar, polar_0015):
+    from autorotation.physics.polars import packaged_polar
+
+    assert packaged_polar("naca0012") is polar           # the default stays the thesis's 0012
+    assert "NACA 0015" in polar_0015.source[0] and "NeuralFoil" in polar_0015.source[1]
+    np.testing.assert_array_equal(polar_0015.alpha_deg, polar.alpha_deg)
+    np.testing.assert_array_equal(polar_0015.log10_re, polar.log10_re)
+    # symmetric section: Cl odd, Cd even in alpha; Cd > 0; periodic through +-180 deg
+    np.testing.assert_allclose(polar_0015.cl[::-1], -polar_0015.cl, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(polar_0015.cd[::-1], polar_0015.cd, rtol=0, atol=1e-12)
+    assert polar_0015.cd.min() > 0.0
+    np.testing.assert_array_equal(polar_0015.cl[0], polar_0015.cl[-1])
+    # between the blend and the > 89.29 deg model (whose Cd(180) and reversed-flow lift scale with
+    # the section's Cd(0) and Cl(5 deg)), both tables are the same wind-tunnel rows
+    far = (np.abs(polar.alpha_deg) >= 40.0) & (np.abs(polar.alpha_deg) <= 79.0)
+    np.testing.assert_allclose(polar_0015.cl[far], polar.cl[far], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(polar_0015.cd[far], polar.cd[far], rtol=0, atol=1e-9)
+
+
+def test_naca0015_thickness_effects(polar, polar_0015):
+    """What a thicker symmetric section should show against the 0012, where NeuralFoil (XFoil)
+    shows it: more drag at zero lift (form drag, ~1 + 2 t/c); at the TN-2474 rotor's chord Re
+    (2e5..4e5) a flatter lift curve over 0..4 deg (stronger trailing-edge adverse pressure
+    gradient, earlier laminar separation: the low-Re nonlinearity of thick sections; above ~5 deg
+    NeuralFoil gives the 0015 *more* lift, so nothing is asserted there); at high Re about the same
+    lift slope; a later stall (trailing-edge instead of leading-edge stall)."""
+    re = 10 ** polar.log10_re
+    i0 = np.flatnonzero(polar.alpha_deg == 0.0)[0]
+    assert np.all(polar_0015.cd[i0, re >= 1e4] > polar.cd[i0, re >= 1e4])
+    tn = (re >= 2e5) & (re <= 4e5)
+    ratio = _slope_per_rad(polar_0015, 0.0, 4.0, tn) / _slope_per_rad(polar, 0.0, 4.0, tn)
+    assert np.all(ratio < 0.97) and np.all(ratio > 0.75)
+    high = re >= 3e6
+    ratio = _slope_per_rad(polar_0015, 0.0, 6.0, high) / _slope_per_rad(polar, 0.0, 6.0, high)
+    assert np.all(np.abs(ratio - 1.0) < 0.03)
+    mid = (re >= 1e5) & (re <= 1e6)
+    assert np.all(polar_0015.alpha_stall_deg[mid] >= polar.alpha_stall_deg[mid])
+
+
+def test_naca0015_data_file_not_stale(build, tmp_path):
+    pytest.importorskip("neuralfoil", reason="the polars extra builds the NACA 0015 table")
+    import json
+
+    out = tmp_path / "naca0015_polar.npz"
+    build.main(["--airfoil", "naca0015", "--out", str(out)])
+    with np.load(NPZ_0015, allow_pickle=False) as on_disk, np.load(out, allow_pickle=False) as fresh:
+        assert sorted(on_disk.files) == sorted(fresh.files)
+        for key in ("alpha_deg", "log10_re", "cl", "cd", "alpha_stall_deg"):
+            np.testing.assert_allclose(fresh[key], on_disk[key], rtol=0, atol=1e-9,
+                                       err_msg=f"{key} is stale: rerun build_polars.py --airfoil naca0015")
+    committed = json.loads(NPZ_0015.with_suffix(".json").read_text())
+    assert committed["command"] == "python build_tools/build_polars.py --airfoil naca0015"
+    assert json.loads(out.with_suffix(".json").read_text())["versions"] == committed["versions"]
+
+
+def test_build_polars_rejects_an_asymmetric_airfoil(build, capsys):
+    pytest.importorskip("neuralfoil", reason="the polars extra builds the NeuralFoil tables")
+    with pytest.raises(SystemExit):
+        build.main(["--airfoil", "naca2412", "--out", "/nonexistent/x.npz"])
+    assert "naca2412" in capsys.readouterr().err
+
+
+def test_packaged_polar_bad_name():
+    from autorotation.physics.polars import packaged_polar
+
+    with pytest.raises(ValueError, match="'naca0013'"):
+        packaged_polar("naca0013")

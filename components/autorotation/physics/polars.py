@@ -19,6 +19,12 @@ and the bilinear lookup here agree at the nodes and stay close between them (lar
 
 Outside the tables in Re (Re < 1e3 or > 2e7) the edge value is held, the usual choice in BET codes.
 alpha is periodic: any real alpha is wrapped to [-pi, pi).
+
+Other packaged sections (`packaged_polar(name)`, names in PACKAGED_POLARS): "naca0015", the
+section of the NACA TN-2474 test rotor (autorotation.studies.validation), on the same grid, built by
+`build_tools/build_polars.py --airfoil naca0015`: NeuralFoil (Sharpe & Hansman 2025, trained on
+XFoil) in place of the XFLR5 rows, the same wind-tunnel rows and post-stall model; provenance in
+data/naca0015_polar.json.  The default polar stays the thesis's NACA 0012.
 """
 from __future__ import annotations
 
@@ -31,6 +37,7 @@ import numpy as np
 from .backend import NUMPY
 
 _PACKAGED = "data/naca0012_polar.npz"
+PACKAGED_POLARS = {"naca0012": _PACKAGED, "naca0015": "data/naca0015_polar.npz"}
 
 
 class Polar:
@@ -181,3 +188,15 @@ def _check_re(reynolds):
 def default_polar() -> Polar:
     """The packaged NACA 0012 polar, loaded once."""
     return Polar.load()
+
+
+@functools.lru_cache(maxsize=None)
+def packaged_polar(name: str) -> Polar:
+    """A packaged section polar by name (PACKAGED_POLARS: "naca0012", the default polar, or
+    "naca0015"), loaded once."""
+    if name not in PACKAGED_POLARS:
+        raise ValueError(f"polar {name!r}: unknown, expected one of {', '.join(PACKAGED_POLARS)}")
+    if name == "naca0012":
+        return default_polar()
+    with resources.as_file(resources.files("autorotation.physics") / PACKAGED_POLARS[name]) as p:
+        return Polar.load(p)

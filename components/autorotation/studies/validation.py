@@ -22,8 +22,11 @@ asked for the collective pitch that gives the measured thrust at the measured de
 The errors model - measurement are averaged per regime of lambda_2: < 1.7 (hover and vortex ring
 state), 1.7-2.0 (turbulent wake state around autorotation), >= 2.0 (windmill brake state).
 
-Airfoil: the project's NACA 0012 polar database (the thesis tables, XFLR5 + wind-tunnel data,
-extended to +-180 deg), not a NACA 0015 polar; see docs/inflow.md for why and what that costs.
+Airfoil (``polar``): by default ``"naca0015"``, the test rotor's section: the packaged NACA 0015
+database (NeuralFoil below the stall, the NACA 0012 tables' wind-tunnel rows and post-stall model
+above; ``build_tools/build_polars.py --airfoil naca0015``); ``"naca0012"`` is the project's
+default polar (the thesis tables), used before the NACA 0015 table existed.  The lambda_1 errors do
+not depend on the polar (v_i at the measured thrust is the curve's value); theta and delta C_Q do.
 Air: ISA sea level, rho = 1.225 kg/m^3, mu = 1.789e-5 Pa s (the report's tests were near sea level).
 """
 from __future__ import annotations
@@ -36,12 +39,14 @@ from importlib import resources
 import numpy as np
 
 from ..physics import inflow
+from ..physics.polars import Polar, packaged_polar
 from ..physics.rotor import Rotor, RotorGeometry
 
 DATA = "data/validation/castles_gray_tn2474_6ft_1200rpm.csv"
 RHO_KG_M3 = 1.225
 MU_PA_S = 1.789e-5
 ROTOR = dict(nb=3, radius_m=0.914, chord_m=0.0479, root_cutout_m=0.155)
+DEFAULT_POLAR = "naca0015"   # the TN-2474 rotor's section
 REGIMES = (("lambda2 < 1.7", 0.0, 1.7), ("1.7 <= lambda2 < 2.0", 1.7, 2.0),
            ("lambda2 >= 2.0", 2.0, math.inf))
 
@@ -85,11 +90,15 @@ def regime_of(lambda2):
     return np.where(lam < 1.7, 0, np.where(lam < 2.0, 1, 2))
 
 
-def compare(config: ModelConfig, n_sections: int = 40, polar=None) -> dict:
+def compare(config: ModelConfig, n_sections: int = 40, polar: str | Polar = DEFAULT_POLAR) -> dict:
     """Model vs measurement at every TN-2474 point: arrays theta_deg, dCQ, lambda1 (model and
-    measured), their errors, the regime index, plus the per-regime mean absolute errors."""
+    measured), their errors, the regime index, plus the per-regime mean absolute errors.
+    polar: a name of :data:`~autorotation.physics.polars.PACKAGED_POLARS` or a Polar."""
     from scipy.optimize import brentq
 
+    polar_name = polar if isinstance(polar, str) else "custom"
+    if isinstance(polar, str):
+        polar = packaged_polar(polar)
     d = load_points()
     geom = RotorGeometry.create(n_sections=n_sections, **ROTOR)
     rotor = Rotor(geom, "momentum" if config.inflow == "measured" else config.inflow, polar=polar,
@@ -131,7 +140,7 @@ def compare(config: ModelConfig, n_sections: int = 40, polar=None) -> dict:
                          omega[k])
     v_i = vi
     out = dict(
-        label=config.label, run=d["run"], lambda2=lam2, regime=regime_of(lam2),
+        label=config.label, polar=polar_name, run=d["run"], lambda2=lam2, regime=regime_of(lam2),
         theta_deg=np.degrees(theta), theta_deg_measured=d["theta_075R_deg"],
         dCQ=cq - cq0, dCQ_measured=d["dCQ"],
         lambda1=v_i / vh, lambda1_measured=d["lambda1_thrust"],

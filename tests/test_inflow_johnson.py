@@ -123,10 +123,12 @@ def test_descent_accepts_the_new_options():
 # --- TN-2474 validation (issue 10 item 2) -----------------------------------------------------
 @pytest.fixture(scope="module")
 def tn2474():
+    """{polar: {label: compare() result}} for the test rotor's NACA 0015 (the default) and 0012."""
     from autorotation.studies import validation as V
 
-    return {c.label: V.compare(c)["regimes"]
-            for c in (V.ModelConfig("momentum"), V.ModelConfig("johnson"), V.REFERENCE_CONFIG)}
+    return {polar: {c.label: V.compare(c, polar=polar)
+                    for c in (V.ModelConfig("momentum"), V.ModelConfig("johnson"), V.REFERENCE_CONFIG)}
+            for polar in ("naca0015", "naca0012")}
 
 
 def test_tn2474_data_loaded():
@@ -135,23 +137,46 @@ def test_tn2474_data_loaded():
     d = V.load_points()
     assert d["run"].size == 64 and np.all(d["rpm"] == 1200)
     assert np.sum(V.regime_of(d["lambda2"]) == 2) == 6
+    assert V.DEFAULT_POLAR == "naca0015"          # the test rotor's section
 
 
 def test_tn2474_regime_errors(tn2474):
     """Bounds written from what the models achieve (docs/inflow.md), not the issue's targets,
-    which no inflow model can meet with this blade-element model and NACA 0012 polar: with the
-    measured lambda_1 imposed the theta error is still 1.1 / 0.9 / 0.6 deg."""
-    mom, jon, meas = tn2474["momentum"], tn2474["johnson"], tn2474["measured lambda_1 imposed"]
+    which no inflow model meets with this blade-element model: with the measured lambda_1 imposed
+    the theta error is still 0.7 / 0.6 / 0.4 deg with the NACA 0015 polar (1.1 / 0.9 / 0.6 with the
+    0012)."""
+    regimes = {p: {k: r["regimes"] for k, r in res.items()} for p, res in tn2474.items()}
+    mom, jon, meas = (regimes["naca0015"][k] for k in ("momentum", "johnson", "measured lambda_1 imposed"))
     # hover + vortex ring state: Johnson's model cuts the pitch error (its higher VRS peak),
     # lambda_1 no better than Leishman's polynomial on average
-    assert jon[0]["theta_mae_deg"] < 1.2 < mom[0]["theta_mae_deg"]
+    assert jon[0]["theta_mae_deg"] < 1.0 < mom[0]["theta_mae_deg"]
     assert jon[0]["lambda1_mae"] < 0.25 and mom[0]["lambda1_mae"] < 0.25
-    # turbulent wake state (1.7-2.0): Johnson's steep fall is worse than Leishman's polynomial
+    # turbulent wake state (1.7-2.0): Johnson's steep fall is worse than Leishman's polynomial,
+    # in lambda_1 and (its v_i too high: too much pitch) in theta
     assert mom[1]["lambda1_mae"] < 0.2 < 0.5 < jon[1]["lambda1_mae"]
+    assert mom[1]["theta_mae_deg"] < jon[1]["theta_mae_deg"]
     # windmill brake state (>= 2.0): both are momentum theory beyond 2.1 v_h, 0.5 too low
     assert 0.45 < jon[2]["lambda1_mae"] <= mom[2]["lambda1_mae"] < 0.6
-    # the floor of the blade-element model + polar
-    assert all(0.5 < r["theta_mae_deg"] < 1.2 for r in meas)
+    # the floor of the blade-element model + polar, lower with the test rotor's thicker section
+    floor_12 = regimes["naca0012"]["measured lambda_1 imposed"]
+    assert all(0.3 < r["theta_mae_deg"] < 0.8 for r in meas)
+    assert all(0.5 < r["theta_mae_deg"] < 1.2 for r in floor_12)
+    assert all(a["theta_mae_deg"] < b["theta_mae_deg"] - 0.2 for a, b in zip(meas, floor_12))
+
+
+def test_tn2474_polar_moves_pitch_not_inflow(tn2474):
+    """At the measured thrust v_i is the inflow curve's value whatever the polar (the same lambda_1
+    to the root solve's tolerance); the pitch is the polar's.  Both 2-D polars (XFoil-type data)
+    give the rotor more lift than it had: the solved pitch is below the measured one on average in
+    every regime, less so with the NACA 0015."""
+    for label in ("momentum", "johnson"):
+        np.testing.assert_allclose(tn2474["naca0015"][label]["lambda1"],
+                                   tn2474["naca0012"][label]["lambda1"], rtol=0, atol=1e-6)
+    a, b = (tn2474[p]["measured lambda_1 imposed"] for p in ("naca0015", "naca0012"))
+    for i in range(3):
+        m = a["regime"] == i
+        bias_15, bias_12 = a["theta_error_deg"][m].mean(), b["theta_error_deg"][m].mean()
+        assert bias_12 < bias_15 < 0.0
 
 
 # --- dynamic inflow (issue 10 item 3) -----------------------------------------------------------

@@ -373,6 +373,7 @@ def test_optimal_flare_beats_the_step_flare(optimal_flare):
     ("ga_optimisation", dict(radius_bounds_m=[3.0, 1.0]), "inverted or empty bounds"),
     ("flare", dict(quick="maybe"), "expected a boolean"),
     ("blades_sweep", dict(bladez=[2, 3]), "unknown parameter(s) ['bladez']"),
+    ("inflow_validation", dict(polars=["naca0012", "naca0013"]), "got 'naca0013'"),
 ])
 def test_bad_parameters_fail_at_validation(tmp_path, name, params, message):
     with pytest.raises(papermill.PapermillExecutionError) as exc:
@@ -466,14 +467,18 @@ def test_inflow_validation_notebook_is_committed_clean():
 def test_inflow_validation_findings(inflow_validation):
     r = inflow_validation["results"]
     tn = r["tn2474"]
+    assert r["tn2474_polar"] == "naca0015" and r["tn2474"] == r["tn2474_by_polar"]["naca0015"]
     mom, jon, floor = tn["momentum"], tn["johnson"], tn["measured lambda_1 imposed"]
     assert [row["n"] for row in mom] == [44, 14, 6]
-    # VRS/hover: Johnson's model halves the gap to the measured pitch; 1.7-2.0: it is worse in
+    # VRS/hover: Johnson's model cuts the gap to the measured pitch; 1.7-2.0: it is worse in
     # lambda_1 than Leishman's polynomial; windmill brake: both far from the data (docs/inflow.md)
-    assert jon[0]["theta_mae_deg"] < 1.2 < mom[0]["theta_mae_deg"]
+    assert jon[0]["theta_mae_deg"] < 1.0 < mom[0]["theta_mae_deg"]
     assert mom[1]["lambda1_mae"] < 0.2 < 0.5 < jon[1]["lambda1_mae"]
     assert min(mom[2]["lambda1_mae"], jon[2]["lambda1_mae"]) > 0.45
-    assert all(0.5 < row["theta_mae_deg"] < 1.2 for row in floor)
+    # the floor (measured lambda_1 imposed): lower with the test rotor's NACA 0015 than the 0012
+    floor_12 = r["tn2474_by_polar"]["naca0012"]["measured lambda_1 imposed"]
+    assert all(0.3 < row["theta_mae_deg"] < 0.8 for row in floor)
+    assert all(a["theta_mae_deg"] < b["theta_mae_deg"] - 0.2 for a, b in zip(floor, floor_12))
     # the 3 g step-flare spike: with the paper inflow (v_i fixed by the weight) and with the
     # dynamic inflow (v_i lagging), not with a quasi-steady thrust-consistent inflow
     steps = r["step_flare"]

@@ -39,7 +39,7 @@ from importlib import resources
 import numpy as np
 
 from ..physics import inflow
-from ..physics.polars import Polar, packaged_polar
+from ..physics.polars import PACKAGED_POLARS, Polar, packaged_polar  # noqa: F401 (re-exported)
 from ..physics.rotor import Rotor, RotorGeometry
 
 DATA = "data/validation/castles_gray_tn2474_6ft_1200rpm.csv"

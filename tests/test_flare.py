@@ -152,6 +152,27 @@ def test_momentum_inflow_residual_vanishes_at_the_numpy_fixed_point():
         assert float(out[4]) == vi
 
 
+def test_flare_rates_with_dynamic_inflow_match_the_rotor():
+    """Dynamic inflow: v_i is a fifth state; its rate is Rotor.dynamic_inflow_rate (Johnson's
+    curve, not smoothed in either, tip loss, ground effect; B-spline vs bilinear polar apart)."""
+    sc = Scenario(inflow="johnson", tip_loss=True, ground_effect=True, dynamic_inflow=True)
+    dyn = fl.flare_dynamics(DESIGN, sc, 20.0, 0.1)
+    assert dyn.n_x == 5 and dyn.rates.n_in() == 2           # no algebraic v_i
+    m = DescentModel(DESIGN.geometry(), sc)
+    rng = np.random.default_rng(11)
+    for _ in range(25):
+        h, v, w = rng.uniform(0, 20), rng.uniform(0.5, 9.0), rng.uniform(60, 85)
+        th, vi = math.radians(rng.uniform(-5, 8)), rng.uniform(-1.0, 6.0)
+        rho, mu, g = (float(a) for a in m.atmosphere.rho_mu_g(h))
+        T, Q, rate = m.rotor.dynamic_inflow_rate(v, vi, w, th, rho, mu, m.mass_kg * g, m._height(h))
+        xd, a_v, T_c, Q_c, vi_c = dyn.rates([h, v, w, th, vi], 0.0)
+        assert float(vi_c) == vi
+        assert float(T_c) == pytest.approx(float(T), rel=0.01, abs=1.0)
+        # d v_i/dt = (v_qs - v_i) / tau: the thrust enters through v_qs and tau
+        assert float(xd[4]) == pytest.approx(float(rate), rel=0.02, abs=0.05)
+        assert float(xd[1]) == pytest.approx(-float(a_v))
+
+
 # --------------------------------------------------------------------------------------------
 # the optimal-control problem
 # --------------------------------------------------------------------------------------------
@@ -321,3 +342,58 @@ def test_notebook_rejects_bad_parameters(tmp_path):
                             parameters=dict(quick=True, max_g=-1.0,
                                             results_json=str(tmp_path / "r.json")),
                             kernel_name="python3", progress_bar=False, cwd=str(tmp_path))
+
+
+# --------------------------------------------------------------------------------------------
+# the optimal flare with dynamic inflow (v_i a fifth collocation state)
+# --------------------------------------------------------------------------------------------
+DYN_SCENARIO = Scenario(inflow="johnson", tip_loss=True, ground_effect=True)
+
+
+@pytest.fixture(scope="module")
+def dynamic_flares():
+    """(quasi-steady, dynamic) optimal flares of the GA design with johnson + tip loss + ground
+    effect, at the defaults (2.24 g) and with the g limit binding (0.15 g)."""
+    from dataclasses import replace
+
+    out = {}
+    for dyn in (False, True):
+        sc = replace(DYN_SCENARIO, dynamic_inflow=dyn)
+        out[dyn] = (fl.solve_optimal_flare(DESIGN, sc),
+                    fl.solve_optimal_flare(DESIGN, sc, max_g=0.15, max_touchdown_speed_m_s=None))
+    return out
+
+
+def test_optimal_flare_with_dynamic_inflow_solves_within_its_bounds(dynamic_flares):
+    o, lim = dynamic_flares[True]
+    st = o.settings
+    for r in (o, lim):
+        assert r.converged, r.message
+        assert r.violations["dynamics (collocation defect, scaled)"] < 1e-6
+        assert r.peak_g <= r.settings.max_g + 1e-6
+        assert np.max(np.abs(r.theta_dot)) <= math.radians(st.rate_limit_deg_s) + 1e-9
+        assert np.all(np.degrees(r.theta) >= st.theta_min_deg - 1e-6)
+        assert np.all(np.degrees(r.theta) <= st.theta_max_deg + 1e-6)
+        assert np.all(r.v >= -1e-8) and np.all(r.omega >= 0) and abs(r.h[-1]) < 1e-9
+        # v_i starts from the (dynamic-inflow) descent's state at the flare height
+        assert r.v_i[0] == pytest.approx(r.start["v_i"], abs=1e-12)
+    assert o.success and o.touchdown_speed_m_s <= 1.0
+
+
+def test_dynamic_inflow_changes_the_optimal_flare_little(dynamic_flares):
+    """tau = 2R/(3 pi v_h) ~ 0.1 s against a 3-4 s flare: the lag changes the optimum by
+    O(tau / t_f).  With the g limit binding below the kinematic need, both land near the kinematic
+    bound, which no schedule and no inflow model can beat; the replay through the numpy
+    simulation (its own dynamic-inflow state) lands where the OCP says."""
+    (qs, qs_lim), (dy, dy_lim) = dynamic_flares[False], dynamic_flares[True]
+    assert dy.flare_duration_s == pytest.approx(qs.flare_duration_s, rel=0.1)
+    assert abs(dy.touchdown_speed_m_s - qs.touchdown_speed_m_s) <= 0.05 * qs.start["v"]
+    bound = fl.kinematic_touchdown_bound(dy_lim.start["v"], dy_lim.start["h"], 0.15)
+    assert bound > 3.0
+    for r in (qs_lim, dy_lim):
+        assert bound - 1e-6 <= r.touchdown_speed_m_s <= 1.1 * bound
+        assert any(b.startswith("peak deceleration") for b in r.binding)
+    assert dy_lim.touchdown_speed_m_s == pytest.approx(qs_lim.touchdown_speed_m_s, rel=0.05)
+    for r in (dy, dy_lim):
+        rp = fl.flare_metrics(fl.replay_fast(r), r.start["t"])
+        assert abs(rp["touchdown_speed_m_s"] - r.touchdown_speed_m_s) <= 0.05 * r.start["v"]

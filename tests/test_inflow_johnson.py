@@ -212,7 +212,5 @@ def test_dynamic_inflow_descent_and_step_flare():
     sp = fl.step_flare_descent(Design(), Scenario(), 20.0, 0.0).summary
     assert sa["max_g"] < 1.0 < 2.5 < sb["max_g"]
     assert sb["max_g"] == pytest.approx(sp["max_g"], rel=0.02)
-    for call in (lambda: simulate_batch(4, 1.9, 0.09, -0.05, dyn),
-                 lambda: fl.solve_optimal_flare(Design(), dyn)):
-        with pytest.raises(ValueError, match="dynamic inflow"):
-            call()
+    with pytest.raises(ValueError, match="dynamic inflow"):   # the optimal flare has it now
+        simulate_batch(4, 1.9, 0.09, -0.05, dyn)

@@ -103,7 +103,8 @@ def add_design_options(p: argparse.ArgumentParser, flare_theta_help=None):
     s.add_argument("--ground-effect", action="store_true",
                    help="Cheeseman-Bennett ground effect on the induced velocity")
     s.add_argument("--dynamic-inflow", action="store_true",
-                   help="one-state dynamic inflow (apparent-mass lag of v_i; descent only)")
+                   help="one-state dynamic inflow (apparent-mass lag of v_i; descent and optimal "
+                        "flare, not the FMU co-simulation)")
     s.add_argument("--atmosphere", choices=("thesis", "isa"), default="thesis",
                    help="atmosphere: thesis (the thesis' table, 0-200 km) or isa (ISO 2533 "
                         "standard atmosphere) (default %(default)s)")

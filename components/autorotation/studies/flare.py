@@ -3,13 +3,15 @@
 The paper's flare (section 3.4.1) switches theta to 0 below 20 m.  Here the pitch schedule over
 the flare is the solution of an optimal-control problem (docs/flare.md has the full account):
 
-    states   h (m), v (m/s, down), omega (rad/s), theta (rad);   control  u = d theta / dt
+    states   h (m), v (m/s, down), omega (rad/s), theta (rad)[, v_i (m/s)];   control  u = d theta / dt
     dh/dt = -v,  dv/dt = g - (T + D_stage)/m,  d omega/dt = Q / I,  d theta/dt = u
+    [dynamic inflow: d v_i/dt = (v_qs(T) - v_i) / tau(|T|), inflow.dynamic_inflow_rate]
     minimise   v(t_f)^2 + eps * int (u / u_max)^2 dt          (t_f free, h(t_f) = 0)
     subject to a_v = (T + D_stage)/m - g <= max_g g0,  |u| <= u_max,
                theta_min <= theta <= theta_max,  v >= 0,  omega >= 0,
                [optionally v(t_f) <= max_touchdown_speed],
-    from the no-flare descent's state at the flare height, theta(0) = the design pitch.
+    from the no-flare descent's state at the flare height, theta(0) = the design pitch (and,
+    with the scenario's ``dynamic_inflow``, v_i(0) = the descent's induced velocity there).
 
 T and Q are the *same* blade-element expressions as the simulation (:func:`rotor.thrust_torque`
 and :func:`inflow.induced_velocity` evaluated with ``xp=backend.CASADI``); only two things differ
@@ -18,10 +20,11 @@ from the numpy model, both needed for a gradient-based solver:
 * the polar is a cubic B-spline (casadi ``interpolant('bspline')``) through the very same grid
   nodes instead of the bilinear lookup (equal at the nodes; :func:`casadi_polar`);
 * the induced-velocity curve is the C2-smoothed one (``inflow.induced_velocity(...,
-  smooth_width=...)``) instead of the piecewise one with its kinks and square-root slope;
+  smooth_width=...)``) instead of the piecewise one with its kinks and square-root slope
 
-plus one approximation: rho, mu and g vary linearly in h between their values at the ground and
-at the flare height (the thesis atmosphere is linear between 5 m samples anyway: 5e-7 relative).
+(and a floor of THRUST_GUARD_N on the thrust under the square roots of v_h, for finite
+derivatives), plus one approximation: rho, mu and g vary linearly in h between their values at
+the ground and at the flare height (the thesis atmosphere is linear between 5 m samples anyway: 5e-7 relative).
 Transcription: direct collocation, Radau IIA of degree 3 on uniform elements of the free final
 time, control piecewise constant (so theta is piecewise linear, exactly), path constraints at
 every collocation point, written as one cached casadi ``nlpsol`` whose limits are bounds
@@ -51,6 +54,10 @@ PAPER_FLARE_MAX_G = 2.24  # the paper's step-flare peak (section 3.4.1)
 DEFAULT_FLARE_HEIGHT_M = 20.0
 REFERENCE_RTOL = 1e-7  # tolerance of the reference (no-flare, step-flare) and replay simulations
 REPLAY_MODE = "time"  # the pitch schedule is replayed against the time since the flare start
+# v_h = sqrt(max(T, 0) / (2 rho A)) has an infinite derivative at T = 0, which casadi's chain rule
+# turns into 0 * inf = NaN wherever T <= 0: inside the square roots the thrust is floored at this
+# (v_h 2e-4 m/s instead of 0; below the dynamic inflow's v_h floor of 0.01 m/s; not physics)
+THRUST_GUARD_N = 1e-6
 
 
 # --------------------------------------------------------------------------------------------
@@ -137,9 +144,14 @@ def casadi_polar_fn(polar=None):
 class FlareDynamics:
     """The descent rates of :class:`descent.DescentModel` (deployed rotor) as casadi Functions.
 
-    ``rates(x, u[, z])`` with x = (h, v, omega, theta), u = d theta/dt and, for the ``momentum``
-    inflow model, z = v_i (an algebraic variable) returns
-    (xdot (4), a_v, T, Q, v_i[, residual of the momentum inflow equation]).
+    ``rates(x, u[, z])`` with x = (h, v, omega, theta), u = d theta/dt and, for the
+    thrust-consistent inflow models (``momentum``, ``johnson``), z = v_i (an algebraic variable)
+    returns (xdot (4), a_v, T, Q, v_i[, residual of the inflow equation]).
+    With the scenario's ``dynamic_inflow`` v_i is a fifth state instead, x = (h, v, omega, theta,
+    v_i), and ``rates(x, u)`` returns (xdot (5), a_v, T, Q, v_i): d v_i/dt =
+    (v_qs - v_i)/tau, v_qs the model's quasi-steady curve at the current thrust (the expression
+    whose fixed point the quasi-steady problem imposes), tau from |T| on the disk area, as
+    :meth:`rotor.Rotor.dynamic_inflow_rate` (``inflow.dynamic_inflow_rate``, docs/inflow.md).
     Atmosphere: rho, mu, g linear in h between h = 0 and ``h_top`` (exact at both ends).
     """
 
@@ -148,9 +160,8 @@ class FlareDynamics:
         import casadi as ca
 
         self.design, self.scenario = design, scenario
-        if scenario.dynamic_inflow:
-            raise ValueError("the optimal flare has no dynamic inflow yet (quasi-steady v_i only): "
-                             "use a scenario with dynamic_inflow=False")
+        self.dynamic = bool(scenario.dynamic_inflow)
+        self.n_x = 5 if self.dynamic else 4
         geom = design.geometry()
         self.model = DescentModel(geom, scenario)
         self.inflow_model = scenario.inflow
@@ -167,7 +178,7 @@ class FlareDynamics:
         dx, nb, chord = float(geom.dx_m), float(geom.nb), float(geom.chord_m)
         self.mass_kg, self.inertia, self.disk_area = m, inertia, area
 
-        x = ca.SX.sym("x", 4)
+        x = ca.SX.sym("x", self.n_x)
         u = ca.SX.sym("u")
         h, v, omega, theta = x[0], x[1], x[2], x[3]
         rho, mu, g = self.atmosphere_sym(h)
@@ -183,25 +194,40 @@ class FlareDynamics:
                                                  CASADI) if scenario.ground_effect else 1.0)
         if self.inflow_model == "paper":
             vh = _inflow.hover_induced_velocity(m * g, rho, area, xp=CASADI)
-            v_i = k_ground * _inflow.induced_velocity(v, vh, xp=CASADI, smooth_width=smooth_width)
-            T, Q = loads(v_i)
-            extra_in, extra_out = [], []
+            curve_of = lambda z, T: k_ground * _inflow.induced_velocity(
+                v, vh, xp=CASADI, smooth_width=smooth_width)
         else:
+            def curve_of(z, T):   # the thrust-consistent curve at the trial v_i = z, thrust T
+                area_eff = area * _inflow.tip_loss_area_fraction(
+                    v - z, omega, x_sec, dx, float(geom.radius_m), nb, CASADI) if scenario.tip_loss else area
+                if self.inflow_model == "johnson":
+                    curve = _inflow.johnson_induced_velocity(v, T, rho, area_eff, CASADI,
+                                                             scenario.induced_power_factor)
+                else:
+                    vh_t = _inflow.hover_induced_velocity(CASADI.maximum(T, THRUST_GUARD_N), rho,
+                                                          area_eff, xp=CASADI)
+                    curve = _inflow.induced_velocity(v, vh_t, xp=CASADI, smooth_width=smooth_width)
+                return k_ground * curve
+        extra_in, extra_out = [], []
+        if self.dynamic:          # v_i a state lagging the quasi-steady curve at the thrust
+            v_i = x[4]
+            T, Q = loads(v_i)
+            vh_abs = _inflow.hover_induced_velocity(CASADI.maximum(CASADI.abs(T), THRUST_GUARD_N),
+                                                    rho, area, xp=CASADI)
+            vi_dot = [_inflow.dynamic_inflow_rate(v_i, curve_of(v_i, T), vh_abs,
+                                                  float(geom.radius_m), CASADI)]
+        elif self.inflow_model == "paper":
+            v_i = curve_of(None, None)
+            T, Q = loads(v_i)
+            vi_dot = []
+        else:                     # an algebraic v_i: the fixed point of the curve
             z = ca.SX.sym("z")
             v_i = z
             T, Q = loads(z)
-            area_eff = area * _inflow.tip_loss_area_fraction(
-                v - z, omega, x_sec, dx, float(geom.radius_m), nb, CASADI) if scenario.tip_loss else area
-            if self.inflow_model == "johnson":
-                curve = _inflow.johnson_induced_velocity(v, T, rho, area_eff, CASADI,
-                                                         scenario.induced_power_factor)
-            else:
-                vh = _inflow.hover_induced_velocity(T, rho, area_eff, xp=CASADI)
-                curve = _inflow.induced_velocity(v, vh, xp=CASADI, smooth_width=smooth_width)
-            res = z - k_ground * curve
-            extra_in, extra_out = [z], [res]
+            extra_in, extra_out = [z], [z - curve_of(z, T)]
+            vi_dot = []
         a_v = (T + drag) / m - g
-        xdot = ca.vertcat(-v, -a_v, Q / inertia, u)
+        xdot = ca.vertcat(-v, -a_v, Q / inertia, u, *vi_dot)
         names_in = ["x", "u"] + (["z"] if extra_in else [])
         names_out = ["xdot", "a_v", "T", "Q", "v_i"] + (["residual"] if extra_out else [])
         self.rates = ca.Function("flare_rates", [x, u] + extra_in,
@@ -234,7 +260,7 @@ def no_flare_descent(design: Design, scenario: Scenario, flare_height_m: float,
                      rtol: float = REFERENCE_RTOL):
     """The descent without flare, with a (no-op) flare event at ``flare_height_m`` so that the
     state there is located exactly.  Returns (DescentResult, start) with start = dict(t, h, v,
-    omega, theta, a_v) at the flare height."""
+    omega, theta, a_v, v_i) at the flare height."""
     # the numpy path, like the replay (a Python theta_schedule): the schedule is replayed against the
     # time since this flare start, so both must reach the flare height at the same instant
     res = simulate_descent(design, _flare_scenario(scenario, flare_height_m, design.theta_rad),
@@ -243,7 +269,7 @@ def no_flare_descent(design: Design, scenario: Scenario, flare_height_m: float,
     if t_f is None:
         raise ValueError(f"the descent never reaches the flare height {flare_height_m:g} m")
     i = int(np.flatnonzero(res.table["t"] == t_f)[0])
-    start = {k: float(res.table[k][i]) for k in ("t", "h", "v", "omega", "theta", "a_v")}
+    start = {k: float(res.table[k][i]) for k in ("t", "h", "v", "omega", "theta", "a_v", "v_i")}
     return res, start
 
 
@@ -471,17 +497,16 @@ def _radau(degree):
 
 
 def _warm_start(step, t_start, tau_nodes, tf0, theta0, theta_step, u_max):
-    """Initial guess from the step-flare descent, at node times tau_nodes * tf0."""
+    """Initial guess from the step-flare descent, at node times tau_nodes * tf0: rows h, v,
+    omega, theta (a ramp at the rate limit to theta_step), v_i."""
     tab = step.table
     ts = tab["t"] - t_start
     on = ts >= -1e-12
     tn = tau_nodes * tf0
-    h = np.interp(tn, ts[on], tab["h"][on])
-    v = np.interp(tn, ts[on], tab["v"][on])
-    w = np.interp(tn, ts[on], tab["omega"][on])
+    h, v, w, vi = (np.interp(tn, ts[on], tab[k][on]) for k in ("h", "v", "omega", "v_i"))
     sgn = np.sign(theta_step - theta0)
     th = theta0 + sgn * np.minimum(u_max * tn, abs(theta_step - theta0))
-    return np.vstack([h, v, w, th])
+    return np.vstack([h, v, w, th, vi])
 
 
 class FlareNLP:
@@ -490,12 +515,13 @@ class FlareNLP:
     a variable/constraint bound or a parameter, so that changing them does not rebuild it.
 
     Transcription: Radau IIA collocation of degree d on N uniform elements of [0, t_f] (t_f a
-    variable).  Unknowns w = [X (4 x N d, scaled by ``scale``, column k d + j - 1 = point j of
-    element k), U (N, rad/s, constant per element), t_f (s)[, Z (N d, v_i / v_h0, momentum
-    inflow only)]]; the start state x0 is a parameter and element k starts at the last point of
-    element k - 1 (Radau includes the element end).  Constraints g = [collocation defects
-    (4 N d, scaled), a_v / g0 at every point (N d)[, momentum residual (N d, m/s)]].
-    Parameters p = [x0 (4), eps (regularisation), u_max].
+    variable).  Unknowns w = [X (n_x x N d, scaled by ``scale``, column k d + j - 1 = point j of
+    element k), U (N, rad/s, constant per element), t_f (s)[, Z (N d, v_i / v_h0, quasi-steady
+    thrust-consistent inflow only)]]; n_x = 4, or 5 with the dynamic inflow (v_i a state); the
+    start state x0 is a parameter and element k starts at the last point of element k - 1 (Radau
+    includes the element end).  Constraints g = [collocation defects (n_x N d, scaled), a_v / g0
+    at every point (N d)[, inflow residual (N d, m/s)]].
+    Parameters p = [x0 (n_x), eps (regularisation), u_max].
     """
 
     def __init__(self, design: Design, scenario: Scenario, h_top: float, n_elements: int,
@@ -504,8 +530,10 @@ class FlareNLP:
 
         t0 = time.perf_counter()
         self.dyn = dyn = flare_dynamics(design, scenario, h_top, smooth_width)
-        # an algebraic v_i for the thrust-consistent models (momentum, johnson)
-        self.momentum = dyn.inflow_model in _inflow.THRUST_CONSISTENT_MODELS
+        # an algebraic v_i for the thrust-consistent models (momentum, johnson), unless v_i is a
+        # state (dynamic inflow)
+        self.dynamic, self.n_x = dyn.dynamic, nx = dyn.dynamic, dyn.n_x
+        self.momentum = dyn.inflow_model in _inflow.THRUST_CONSISTENT_MODELS and not dyn.dynamic
         self.signed_inflow = dyn.inflow_model == "johnson"   # v_i < 0 allowed (negative thrust)
         N, d = self.N, self.d = int(n_elements), int(degree)
         self.n_col = n_col = N * d
@@ -518,16 +546,16 @@ class FlareNLP:
                     M[k * d + r, k * d + j - 1] = C[r, j]
         E = np.kron(np.eye(N), np.ones((1, d)))
         _, start = no_flare_descent(design, scenario, h_top)
-        self.scale = scale = np.array([max(h_top, 1.0), max(start["v"], 1.0),
-                                       max(start["omega"], 1.0), 0.2])
         g_top = dyn.rho_mu_g_ends[1]
         self.vh_ref = math.sqrt(dyn.mass_kg * g_top[2] / (2.0 * g_top[0] * dyn.disk_area))
+        self.scale = scale = np.array([max(h_top, 1.0), max(start["v"], 1.0),
+                                       max(start["omega"], 1.0), 0.2, self.vh_ref][:nx])
 
-        Xs = ca.SX.sym("X", 4, n_col)
+        Xs = ca.SX.sym("X", nx, n_col)
         U = ca.SX.sym("U", 1, N)
         tf = ca.SX.sym("tf")
-        p = ca.SX.sym("p", 6)
-        x0, eps, u_max = p[0:4], p[4], p[5]
+        p = ca.SX.sym("p", nx + 2)
+        x0, eps, u_max = p[0:nx], p[nx], p[nx + 1]
         X = ca.diag(scale) @ Xs
         P = ca.horzcat(x0, X)
         u_col = U @ ca.DM(E)
@@ -549,13 +577,13 @@ class FlareNLP:
         self.n_w = int(self.nlp["x"].numel())
         self.n_g = int(self.nlp["g"].numel())
         # slices of w and g
-        self.iX = slice(0, 4 * n_col)
-        self.iU = slice(4 * n_col, 4 * n_col + N)
-        self.itf = 4 * n_col + N
+        self.iX = slice(0, nx * n_col)
+        self.iU = slice(nx * n_col, nx * n_col + N)
+        self.itf = nx * n_col + N
         self.iZ = slice(self.itf + 1, self.itf + 1 + n_col) if self.momentum else None
-        self.g_defect = slice(0, 4 * n_col)
-        self.g_av = slice(4 * n_col, 5 * n_col)
-        self.g_res = slice(5 * n_col, 6 * n_col) if self.momentum else None
+        self.g_defect = slice(0, nx * n_col)
+        self.g_av = slice(nx * n_col, (nx + 1) * n_col)
+        self.g_res = slice((nx + 1) * n_col, (nx + 2) * n_col) if self.momentum else None
         self.outputs = ca.Function("flare_outputs", [self.nlp["x"], p],
                                    [X, U, tf, a_v, out[2], out[3], out[4], defect,
                                     out[5] if self.momentum else ca.DM.zeros(1, n_col)])
@@ -580,8 +608,8 @@ class FlareNLP:
         """(lbx, ubx, lbg, ubg) for the settings; x0 the start state (h, v, omega, theta)."""
         n_col, N = self.n_col, self.N
         inf = np.inf
-        lo = np.full((4, n_col), -inf)
-        hi = np.full((4, n_col), inf)
+        lo = np.full((self.n_x, n_col), -inf)   # v_i (dynamic inflow): free, the lag keeps it
+        hi = np.full((self.n_x, n_col), inf)    # between its start and the quasi-steady value
         lo[1, :] = 0.0                       # v >= 0: no climbing
         lo[2, :] = 0.0                       # omega >= 0
         lo[3, :] = math.radians(st.theta_min_deg)
@@ -596,8 +624,8 @@ class FlareNLP:
         if self.momentum:
             lbx.append(np.full(n_col, -inf) if self.signed_inflow else np.zeros(n_col))
             ubx.append(np.full(n_col, inf))
-        lbg = [np.zeros(4 * n_col), np.full(n_col, -inf)] + ([np.zeros(n_col)] if self.momentum else [])
-        ubg = [np.zeros(4 * n_col), np.full(n_col, st.max_g)] + ([np.zeros(n_col)] if self.momentum else [])
+        lbg = [np.zeros(self.n_x * n_col), np.full(n_col, -inf)] + ([np.zeros(n_col)] if self.momentum else [])
+        ubg = [np.zeros(self.n_x * n_col), np.full(n_col, st.max_g)] + ([np.zeros(n_col)] if self.momentum else [])
         cat = lambda parts: np.concatenate([np.asarray(q, dtype=float).ravel() for q in parts])
         return cat(lbx), cat(ubx), cat(lbg), cat(ubg)
 
@@ -623,9 +651,11 @@ def solve_optimal_flare(design: Design = Design(), scenario: Scenario = Scenario
     """Solve the optimal-flare problem (module docstring) for ``design`` in ``scenario``.
 
     settings: :class:`FlareSettings` (keyword ``overrides`` replace its fields, e.g.
-    ``max_g=3.0``).  The scenario's inflow model is used (``paper``: closed form; ``momentum``:
-    v_i becomes an algebraic variable at every collocation point with the fixed-point equation as
-    a constraint) and its atmosphere; its flare fields are ignored (``settings.flare_height_m``).
+    ``max_g=3.0``).  The scenario's inflow model is used (``paper``: closed form; ``momentum``,
+    ``johnson``: v_i becomes an algebraic variable at every collocation point with the fixed-point
+    equation as a constraint; with ``dynamic_inflow`` v_i is a fifth state instead, lagging the
+    model's curve, from the no-flare descent's v_i at the flare height) with its options, and its
+    atmosphere; its flare fields are ignored (``settings.flare_height_m``).
     warm_start: a previous :class:`OptimalFlareResult` on the same mesh (default: the step-flare
     descent).  The transcribed NLP is cached per design/scenario/mesh, so that a second solve
     (another limit, a warm start) costs IPOPT's iterations only: ``build_time_s`` and
@@ -649,12 +679,13 @@ def solve_optimal_flare(design: Design = Design(), scenario: Scenario = Scenario
     solver = nlp.solver(settings.max_iter, settings.tol, settings.max_cpu_time_s, verbose)
     dyn, N, d, n_col = nlp.dyn, nlp.N, nlp.d, nlp.n_col
     u_max = settings.rate_limit_rad_s
-    x0 = np.array([start["h"], start["v"], start["omega"], design.theta_rad])
+    x0 = np.array([start["h"], start["v"], start["omega"], design.theta_rad, start["v_i"]][:nlp.n_x])
 
     # initial guess
     if warm_start is not None and len(warm_start.t) == 1 + n_col:
         tf0 = warm_start.flare_duration_s
-        Xg = np.vstack([warm_start.h, warm_start.v, warm_start.omega, warm_start.theta])[:, 1:]
+        Xg = np.vstack([warm_start.h, warm_start.v, warm_start.omega, warm_start.theta,
+                        warm_start.v_i])[:nlp.n_x, 1:]
         Ug = np.clip(warm_start.theta_dot, -u_max, u_max)
         Zg = warm_start.v_i[1:]
     else:
@@ -671,7 +702,7 @@ def solve_optimal_flare(design: Design = Design(), scenario: Scenario = Scenario
                              f"got {initial_guess!r}")
         tf0 = ref.summary["touchdown_time_s"] - start["t"]
         Xg = _warm_start(ref, start["t"], nlp.tau_nodes, tf0, design.theta_rad, th_target,
-                         u_max)[:, 1:]
+                         u_max)[:nlp.n_x, 1:]
         dth = np.diff(np.concatenate([[design.theta_rad], Xg[3, d - 1::d]]))
         Ug = np.clip(dth / (tf0 / N), -u_max, u_max)
         Zg = _inflow.induced_velocity(Xg[1], nlp.vh_ref) if nlp.momentum else None
@@ -700,7 +731,7 @@ def solve_optimal_flare(design: Design = Design(), scenario: Scenario = Scenario
     tfv = float(tfv.ravel()[0])
     f0 = dyn.rates(x0, 0.0, *([_start_vi(dyn, x0)] if nlp.momentum else []))
     o0 = [float(f0[i]) for i in (1, 2, 3, 4)]
-    nodes = np.hstack([x0[:, None], Xv.reshape(4, n_col)])
+    nodes = np.hstack([x0[:, None], Xv.reshape(nlp.n_x, n_col)])
     cat0 = lambda a0, a: np.concatenate([[a0], np.asarray(a).ravel()])
     res = OptimalFlareResult(
         success=success, converged=success, status=status, message="", settings=settings, design=design,

@@ -24,7 +24,8 @@ from the numpy model, both needed for a gradient-based solver:
 
 (and a floor of THRUST_GUARD_N on the thrust under the square roots of v_h, for finite
 derivatives), plus one approximation: rho, mu and g vary linearly in h between their values at
-the ground and at the flare height (the thesis atmosphere is linear between 5 m samples anyway: 5e-7 relative).
+the ground and at the flare height (the thesis atmosphere is linear between 5 m samples anyway:
+5e-7 relative).
 Transcription: direct collocation, Radau IIA of degree 3 on uniform elements of the free final
 time, control piecewise constant (so theta is piecewise linear, exactly), path constraints at
 every collocation point, written as one cached casadi ``nlpsol`` whose limits are bounds
@@ -624,8 +625,9 @@ class FlareNLP:
         if self.momentum:
             lbx.append(np.full(n_col, -inf) if self.signed_inflow else np.zeros(n_col))
             ubx.append(np.full(n_col, inf))
-        lbg = [np.zeros(self.n_x * n_col), np.full(n_col, -inf)] + ([np.zeros(n_col)] if self.momentum else [])
-        ubg = [np.zeros(self.n_x * n_col), np.full(n_col, st.max_g)] + ([np.zeros(n_col)] if self.momentum else [])
+        res = [np.zeros(n_col)] if self.momentum else []
+        lbg = [np.zeros(self.n_x * n_col), np.full(n_col, -inf)] + res
+        ubg = [np.zeros(self.n_x * n_col), np.full(n_col, st.max_g)] + res
         cat = lambda parts: np.concatenate([np.asarray(q, dtype=float).ravel() for q in parts])
         return cat(lbx), cat(ubx), cat(lbg), cat(ubg)
 

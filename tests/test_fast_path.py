@@ -1,7 +1,8 @@
 """The compiled fast path (C descent over the generated kernel) against the numpy reference.
 
-Both paths integrate the same rates; at rtol 1e-12 (compiled) and 1e-11 / 1e-10 (numpy LSODA,
-paper / momentum inflow) their own integration errors in the summary are below 1e-6 (the second
+Both paths integrate the same rates; at rtol 1e-12 (compiled, default method "auto") and 1e-11 /
+1e-10 (numpy LSODA, paper / momentum inflow) their own integration errors in the summary are below
+1e-6 (the second
 a_v peak, at the sharp exit from the stall, is the most sensitive figure: LSODA's moves by 1e-6
 between rtol 1e-10 and 1e-11), so the summaries must agree to 1e-6 relative: touchdown speed, time
 and omega, deploy state, CdR, and the peaks.  The peaks are maxima of the sampled table, and the
@@ -9,6 +10,14 @@ sample grid of the deployed segment is linspace(t_deploy, t_end): touchdown time
 1e-8 relative shift the samples by ~1e-6 s, which on a sharp peak moves a sampled maximum by
 ~1e-6; so each peak is compared as the vertex of the parabola through its three samples (the
 continuous maximum, insensitive to where the samples fall).
+
+The compiled default integrator ("auto") is RK45 switched to the Rosenbrock-W method ROS34PW2 where
+the RK45 steps are set by stability; at rtol 1e-12 the steps are set by accuracy everywhere, so it
+stays on RK45 there: the ROS34PW2 path (its steps, Hermite dense output, events and table) is
+compared on its own at rtol 1e-12 too (the peaks at the stall exit are the most sensitive figures:
+at 1e-11 the momentum a_ang peak is off by 1.3e-6, at 1e-10 the paper a_v peak by 2e-6, RK45's by
+7e-6), and "auto" at the default rtol, where it does switch, in
+test_default_is_native_and_numpy_is_the_reference.
 """
 from __future__ import annotations
 
@@ -22,7 +31,8 @@ import pytest
 from autorotation.native import descent as native
 from autorotation.native.library import NativeUnavailable
 from autorotation.physics.rotor import Rotor, RotorGeometry
-from autorotation.simulation.descent import Design, Scenario, simulate_batch, simulate_descent
+from autorotation.simulation.descent import (Design, Scenario, _simulate_descent_native, simulate_batch,
+                                             simulate_descent)
 
 try:
     native.kernel()
@@ -31,7 +41,7 @@ except NativeUnavailable as e:  # pragma: no cover - CI has gcc
 
 SUMMARY_KEYS = ("touchdown_speed_m_s", "touchdown_time_s", "omega_touchdown_rad_s", "deploy_height_m",
                 "deploy_speed_m_s", "cdr_max", "cdr_final", "total_mass_kg")
-RTOL_NATIVE = 1e-12
+RTOL_NATIVE = {"auto": 1e-12, "ros34pw2": 1e-12}
 RTOL_NUMPY = {"paper": 1e-11, "momentum": 1e-10}  # LSODA; the momentum reference costs ~1.5 min
 
 
@@ -81,12 +91,24 @@ CASES = [("paper", "thesis", None), ("paper", "thesis", 20.0), ("paper", "isa", 
          ("paper", "isa", 20.0), ("momentum", "thesis", None), ("momentum", "isa", 20.0)]
 
 
+_REFERENCES = {}
+
+
+def _reference(inflow, atmosphere, flare):
+    """The numpy reference of a case (computed once per test session: the momentum one costs ~1.5 min)."""
+    key = (inflow, atmosphere, flare)
+    if key not in _REFERENCES:
+        sc = Scenario(inflow=inflow, atmosphere=atmosphere, flare_height_m=flare)
+        _REFERENCES[key] = simulate_descent(Design(), sc, rtol=RTOL_NUMPY[inflow], backend="numpy")
+    return _REFERENCES[key]
+
+
+@pytest.mark.parametrize("method", ["auto", "ros34pw2"])
 @pytest.mark.parametrize("inflow, atmosphere, flare", CASES, ids=lambda v: str(v))
-def test_paper_scenario_summary_equals_numpy(inflow, atmosphere, flare):
+def test_paper_scenario_summary_equals_numpy(inflow, atmosphere, flare, method):
     sc = Scenario(inflow=inflow, atmosphere=atmosphere, flare_height_m=flare)
-    fast = simulate_descent(Design(), sc, rtol=RTOL_NATIVE, backend="native")
-    ref = simulate_descent(Design(), sc, rtol=RTOL_NUMPY[inflow], backend="numpy")
-    _compare(fast, ref)
+    fast = _simulate_descent_native(Design(), sc.validate(), RTOL_NATIVE[method], 0.05, method)
+    _compare(fast, _reference(inflow, atmosphere, flare))
 
 
 def test_table_rows_are_the_numpy_outputs_at_the_same_states():
@@ -107,7 +129,22 @@ def test_default_is_native_and_numpy_is_the_reference():
     ref = simulate_descent(backend="numpy")
     # different integrators at the default rtol 1e-5: close, not equal
     assert fast.summary["touchdown_speed_m_s"] == pytest.approx(ref.summary["touchdown_speed_m_s"], rel=1e-4)
+    assert fast.summary["touchdown_time_s"] == pytest.approx(ref.summary["touchdown_time_s"], rel=1e-4)
+    assert fast.summary["omega_touchdown_rad_s"] == pytest.approx(ref.summary["omega_touchdown_rad_s"], rel=1e-4)
     assert fast.summary["n_rhs_evaluations"] != ref.summary["n_rhs_evaluations"]
+    # the default method switched to ROS34PW2 for the stiff final glide, and its default-rtol touchdown
+    # state is as close to the tight-tolerance one as RK45's (measured: time 5e-5 / 2e-4, speed 1e-5
+    # / 1e-5, omega 1e-5 / 6e-7 relative)
+    sc = Scenario().validate()
+    auto, rk = native.run(Design(), sc, 1e-5, 0.05), native.run(Design(), sc, 1e-5, 0.05, "rk45")
+    assert auto["n_steps_stiff"] > 0 and rk["n_steps_stiff"] == 0
+    assert auto["n_rhs"] < rk["n_rhs"]
+    tight = native.run(Design(), sc, 1e-12, 0.05, "rk45")
+    for r in (auto, rk):
+        for col in ("t", "v", "omega"):
+            assert r["table"][col][-1] == pytest.approx(tight["table"][col][-1], rel=5e-4), col
+    with pytest.raises(ValueError, match="method"):
+        native.run(Design(), sc, 1e-5, 0.05, "euler")
     with pytest.raises(ValueError, match="backend"):
         simulate_descent(backend="fortran")
     with pytest.raises(ValueError, match="theta_schedule"):

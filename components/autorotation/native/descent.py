@@ -39,6 +39,8 @@ BATCH_COLUMNS = ("touchdown_time_s touchdown_speed_m_s omega_touchdown_rad_s dep
                  "deploy_speed_m_s max_decel_m_s2 total_mass_kg status n_rhs landed").split()
 T_MAX_S = 1e5  # as simulate_descent: the ground must be reached within 1e5 s of deployment
 MAX_SECTIONS, MAX_BLADES = 1000, 64  # codegen's bounds of the C kernel (beyond them: numpy path)
+METHODS = {"rk45": 0, "ros34pw2": 1, "auto": 2}  # the integrators of ar_descent.c (AR_METHOD_*)
+DEFAULT_METHOD = "auto"
 
 _D, _I, _L = ctypes.c_double, ctypes.c_int, ctypes.c_long
 _P = ctypes.POINTER(ctypes.c_double)
@@ -49,7 +51,8 @@ class ArScenario(ctypes.Structure):
 
     _fields_ = [("h0", _D), ("v0", _D), ("t_deploy", _D), ("flare", _I), ("h_flare", _D),
                 ("theta_flare", _D), ("atmosphere", _I), ("stage_mass", _D), ("drag_area", _D),
-                ("rtol", _D), ("atol", _D), ("output_dt", _D), ("t_max", _D), ("table_threads", _I)]
+                ("rtol", _D), ("atol", _D), ("output_dt", _D), ("t_max", _D), ("table_threads", _I),
+                ("method", _I)]
 
 
 class ArDescentResult(ctypes.Structure):
@@ -57,7 +60,7 @@ class ArDescentResult(ctypes.Structure):
 
     _fields_ = [("status", _I), ("message", ctypes.c_char * 256), ("landed", _I), ("flared", _I),
                 ("flare_time", _D), ("n_rhs", _L), ("n_steps", _L), ("n_rejected", _L), ("n_warm", _L),
-                ("n_cold", _L), ("deploy_time", _D), ("deploy_height", _D), ("deploy_speed", _D),
+                ("n_cold", _L), ("n_steps_stiff", _L), ("deploy_time", _D), ("deploy_height", _D), ("deploy_speed", _D),
                 ("touchdown_time", _D), ("touchdown_speed", _D), ("omega_touchdown", _D),
                 ("max_decel_steps", _D), ("total_mass", _D), ("n_rows", _I), ("table", _P)]
 
@@ -141,24 +144,33 @@ def supports(nb, n_sections) -> bool:
     return int(n_sections) <= MAX_SECTIONS and float(np.max(nb)) <= MAX_BLADES
 
 
-def scenario_struct(sc, rtol, output_dt) -> ArScenario:
-    """The C scenario of a validated :class:`~autorotation.simulation.descent.Scenario`."""
+def _method(method) -> int:
+    method = DEFAULT_METHOD if method is None else method
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {tuple(METHODS)}, got {method!r}")
+    return METHODS[method]
+
+
+def scenario_struct(sc, rtol, output_dt, method=None) -> ArScenario:
+    """The C scenario of a validated :class:`~autorotation.simulation.descent.Scenario`; method: the
+    integrator (:data:`METHODS`, default :data:`DEFAULT_METHOD`)."""
     flare = sc.flare_height_m is not None
     return ArScenario(h0=sc.h0_m, v0=sc.v0_m_s, t_deploy=sc.t_deploy_s, flare=int(flare),
                       h_flare=float(sc.flare_height_m) if flare else 0.0, theta_flare=sc.flare_theta_rad,
                       atmosphere=ATMOSPHERE[sc.atmosphere], stage_mass=sc.stage.mass_kg,
                       drag_area=sc.stage.drag_area_m2, rtol=rtol, atol=rtol, output_dt=output_dt,
-                      t_max=T_MAX_S, table_threads=default_threads())
+                      t_max=T_MAX_S, table_threads=default_threads(), method=_method(method))
 
 
-def run(design, sc, rtol, output_dt) -> dict:
-    """One descent in C: dict(table=dict of columns, flare_time, inertia, mass, and the counters)."""
+def run(design, sc, rtol, output_dt, method=None) -> dict:
+    """One descent in C: dict(table=dict of columns, flare_time, inertia, mass, and the counters);
+    method: the integrator (:data:`METHODS`, default :data:`DEFAULT_METHOD`)."""
     k = kernel()
     rotor = k.rotor(design.nb, design.radius_m, design.chord_m, design.root_cutout_m, design.n_sections,
                     sc.inflow)
     res = ArDescentResult()
     k.lib.ar_api_descent(k._ctx, ctypes.byref(rotor), float(design.theta_rad),
-                         ctypes.byref(scenario_struct(sc, rtol, output_dt)), ctypes.byref(res))
+                         ctypes.byref(scenario_struct(sc, rtol, output_dt, method)), ctypes.byref(res))
     try:
         if res.status != 0:
             raise RuntimeError(f"descent integration failed: {res.message.decode()}")
@@ -169,7 +181,8 @@ def run(design, sc, rtol, output_dt) -> dict:
     return dict(table={c: data[:, i] for i, c in enumerate(COLUMNS)},
                 flare_time=res.flare_time if res.flared else None, landed=bool(res.landed),
                 inertia=rotor.inertia, mass=res.total_mass, n_rhs=res.n_rhs, n_steps=res.n_steps,
-                n_rejected=res.n_rejected, n_warm=res.n_warm, n_cold=res.n_cold)
+                n_rejected=res.n_rejected, n_warm=res.n_warm, n_cold=res.n_cold,
+                n_steps_stiff=res.n_steps_stiff)
 
 
 def default_threads() -> int:
@@ -184,7 +197,7 @@ def default_threads() -> int:
     return max(1, min(2, n))
 
 
-def batch(nb, R, c, theta, sc, rtol, root_cutout_m, n_sections, threads=None) -> dict:
+def batch(nb, R, c, theta, sc, rtol, root_cutout_m, n_sections, threads=None, method=None) -> dict:
     """N designs (float arrays (N,)) through the C descent on ``threads`` threads; a dict of (N,)
     arrays named as :data:`BATCH_COLUMNS` (status 0 = ok)."""
     k = kernel()
@@ -193,7 +206,7 @@ def batch(nb, R, c, theta, sc, rtol, root_cutout_m, n_sections, threads=None) ->
     out = np.empty((n, len(BATCH_COLUMNS)))
     k.lib.ar_api_descent_batch(k._ctx, n, *(a.ctypes.data_as(_P) for a in arr), float(root_cutout_m),
                                int(n_sections), INFLOW[sc.inflow],
-                               ctypes.byref(scenario_struct(sc, rtol, 0.0)),
+                               ctypes.byref(scenario_struct(sc, rtol, 0.0, method)),
                                int(threads if threads is not None else default_threads()),
                                out.ctypes.data_as(_P))
     return {col: out[:, i].copy() for i, col in enumerate(BATCH_COLUMNS)}

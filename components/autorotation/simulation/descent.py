@@ -8,7 +8,8 @@ State y = (h m, v m/s, omega rad/s) with
     dh/dt = -v,   dv/dt = -a_v = g - (T + D_stage)/m,   d omega/dt = Q / I_rotor   (eqs. 16, 19)
 (T = Q = 0 and omega frozen before deployment).  :func:`simulate_descent` integrates it, by
 default, with the compiled fast path (:mod:`autorotation.native.descent`: scipy's Dormand-Prince
-5(4) in C over the rates generated from the same physics core, events and output table in C), or
+5(4) in C, switched to the Rosenbrock-W method ROS34PW2 where the spin dynamics make the problem
+stiff, over the rates generated from the same physics core, events and output table in C), or
 with scipy ``solve_ivp`` (``backend="numpy"``, the reference: LSODA, tolerance a parameter), one
 segment per phase, with events for the flare height and touchdown located by the solver's root
 finder, so the discontinuities of the scenario are hit exactly.  :func:`simulate_batch` runs many designs at once
@@ -295,7 +296,8 @@ def simulate_descent(design: Design = Design(), scenario: Scenario = Scenario(),
     """Simulate one descent (module docstring) and return its table and summary.
 
     backend: ``"auto"`` (default) runs the compiled fast path (:mod:`autorotation.native.descent`:
-    Dormand-Prince 5(4) in C over the generated rates, the same events and output table) when it is
+    Dormand-Prince 5(4) in C, ROS34PW2 where stiff, over the generated rates, the same events and
+    output table) when it is
     available and neither ``method`` nor ``theta_schedule`` is given, else the numpy reference
     (``"numpy"``: always; ``"native"``: the compiled path or an error).
 
@@ -403,12 +405,14 @@ def _no_dynamic_inflow(scenario, where):
                          f"simulate_descent for a scenario with dynamic_inflow=True")
 
 
-def _simulate_descent_native(design: Design, sc: Scenario, rtol: float, output_dt: float) -> DescentResult:
+def _simulate_descent_native(design: Design, sc: Scenario, rtol: float, output_dt: float,
+                             native_method: str | None = None) -> DescentResult:
     """simulate_descent through the compiled path: the table comes from C, the summary from
-    :func:`summarise` (the same function as the numpy path)."""
+    :func:`summarise` (the same function as the numpy path); native_method: the C integrator
+    (:data:`autorotation.native.descent.METHODS`, default ``"auto"``)."""
     from ..native import descent as native
 
-    r = native.run(design, sc, rtol, output_dt)
+    r = native.run(design, sc, rtol, output_dt, native_method)
     summary = summarise(r["table"], r["mass"], sc.t_deploy_s, r["flare_time"])
     summary["n_rhs_evaluations"] = int(r["n_rhs"])
     summary["inertia_kg_m2"] = float(r["inertia"])

@@ -34,7 +34,13 @@ typedef struct {
     double output_dt;              /* s, > 0: output table spacing; <= 0: no table */
     double t_max;                  /* s after deployment: give up (as simulate_descent's 1e5 s) */
     int table_threads;             /* threads evaluating the output table's rows (<= 1: this one) */
+    int method;                    /* the integrator: AR_METHOD_RK45, _ROS34PW2 or _AUTO */
 } ArScenario;
+
+/* integrators of ar_descent_run */
+#define AR_METHOD_RK45 0     /* Dormand-Prince 5(4), scipy's RK45 to the bit */
+#define AR_METHOD_ROS34PW2 1 /* ROS34PW2, order 3(2) L-stable Rosenbrock-W (Rang & Angermann 2005) */
+#define AR_METHOD_AUTO 2     /* RK45, switched to ROS34PW2 where the steps are set by stability */
 
 typedef struct {
     int status;                    /* AR_OK, AR_EINPUT, AR_ENUMERIC */
@@ -42,6 +48,7 @@ typedef struct {
     int landed, flared;
     double flare_time;             /* s (NAN without a flare) */
     long n_rhs, n_steps, n_rejected, n_warm, n_cold;
+    long n_steps_stiff;            /* accepted steps taken by ROS34PW2 */
     /* summary (also without a table) */
     double deploy_time, deploy_height, deploy_speed, touchdown_time, touchdown_speed, omega_touchdown;
     double max_decel_steps;        /* max a_v over the starts of the accepted deployed steps */

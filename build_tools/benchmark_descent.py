@@ -6,7 +6,9 @@ Measures, in this one process (best of --repeat wall times; the machine's load a
 on a shared machine the figures move with it):
 
 * one paper-scenario descent (3000 m to the ground, default rtol 1e-5, output table every 0.05 s),
-  paper and momentum inflow: numpy path (LSODA) vs compiled (targets <= 5 ms, >= 12x);
+  paper and momentum inflow: numpy path (LSODA) vs compiled (targets <= 5 ms, >= 12x); and the
+  compiled integrators side by side (RK45, ROS34PW2, the default "auto": RK45 switched to ROS34PW2
+  where stability sets the step) with their step and rate-evaluation counts, one descent and batch;
 * the batch mode at 50 and 1,000 random designs, designs/s (targets >= 500 and >= 2,000 on 2 cores);
 * one rotor evaluation (Rotor.performance at the GA design's terminal state): numpy from Python,
   the compiled kernel from Python (one ctypes call, target <= 5 us), per design inside one batch call
@@ -179,6 +181,25 @@ def main(argv=None):
     t_notable, _ = best(lambda: native.run(Design(), Scenario().validate(), 1e-5, 0.0), a.repeat, "notable")
     cpu_notable = CPU["notable"]
     r_notable = native.run(Design(), Scenario().validate(), 1e-5, 0.0)
+    r_table = native.run(Design(), Scenario().validate(), 1e-5, 0.05)
+
+    # the compiled integrators side by side (same process, same rtol 1e-5)
+    methods = []
+    for inflow in ("paper", "momentum"):
+        sc = Scenario(inflow=inflow).validate()
+        for m in native.METHODS:
+            tt, rt = best(lambda: native.run(Design(), sc, 1e-5, 0.05, m), a.repeat, "m_table")
+            t0, r0 = best(lambda: native.run(Design(), sc, 1e-5, 0.0, m), a.repeat, "m_notable")
+            methods.append((inflow, m, tt, CPU["m_table"], t0, CPU["m_notable"], r0))
+    nb50, R50, c50, th50 = random_designs(50)
+    nb1k, R1k, c1k, th1k = random_designs(1000)
+    batch_methods = []
+    for m in native.METHODS:
+        sc = Scenario().validate()
+        t50, _ = best(lambda: native.batch(nb50, R50, c50, th50, sc, 1e-5, 0.1, 20, method=m), a.repeat)
+        t1k, r1k = best(lambda: native.batch(nb1k, R1k, c1k, th1k, sc, 1e-5, 0.1, 20, method=m),
+                        max(1, a.repeat // 2))
+        batch_methods.append((m, 50 / t50, 1000 / t1k, float(np.mean(r1k["n_rhs"]))))
 
     # batch
     for n in (50, 1000):
@@ -260,20 +281,32 @@ def main(argv=None):
     for what, cn, cc in cpu_rows:
         if cn is not None and cc is not None:
             print(f"  {what}: {cn * 1e3:.3f} ms / {cc * 1e3:.3f} ms")
+    print(f"\ncompiled integrators side by side (rtol 1e-5, best of {a.repeat}; default {native.DEFAULT_METHOD!r}):")
+    print("| inflow | method | one descent with table (wall / CPU) | without table (wall / CPU) "
+          "| steps accepted / rejected / ROS34PW2 | rate evaluations |")
+    print("| --- | --- | ---: | ---: | ---: | ---: |")
+    for inflow, m, tt, ct, t0, c0, r0 in methods:
+        print(f"| {inflow} | {m} | {tt * 1e3:.2f} / {ct * 1e3:.2f} ms | {t0 * 1e3:.2f} / {c0 * 1e3:.2f} ms | "
+              f"{r0['n_steps']} / {r0['n_rejected']} / {r0['n_steps_stiff']} | {r0['n_rhs']} |")
+    print("\n| batch method | 50 designs [designs/s] | 1,000 designs [designs/s] | rate evaluations per design |")
+    print("| --- | ---: | ---: | ---: |")
+    for m, v50, v1k, nr in batch_methods:
+        print(f"| {m} | {v50:.0f} | {v1k:.0f} | {nr:.0f} |")
     if td is not None:
         print(f"\ndynbem QuasiStaticBEM (Rust, 20 elements, 1 azimuth element) at the same point: "
               f"{td * 1e6:.1f} us per call ({td / t_rotor_c:.1f}x the compiled kernel from Python)")
     # physical floor: per rate evaluation one BET pass over 20 sections (paper inflow), each element
     # ~30 flops plus sqrt, atan2, log, two floors and 8 reads from the 2 MB polar: ~120 cycles, i.e.
     # ~40 ns at 3 GHz; the table needs one more pass per row with the stall lookup (~45 ns)
-    n_rhs = r_notable["n_rhs"]
-    floor_int, floor_tab = n_rhs * 20 * 40e-9, 4521 * 20 * 45e-9
-    print(f"\nphysical floor, paper inflow (~40 ns per element estimated; {t_el * 1e9:.0f} ns CPU measured in a "
-          f"10,000-point call): integration {n_rhs} rate evaluations x 20 elements = {floor_int * 1e3:.2f} ms "
-          f"(measured without the table: {cpu_notable * 1e3:.2f} ms CPU, {t_notable * 1e3:.2f} ms wall), table "
-          f"4,521 rows x 20 elements = {floor_tab * 1e3:.2f} ms; one descent with its table "
-          f"{(floor_int + floor_tab) * 1e3:.1f} ms of CPU, measured {CPU_descent * 1e3:.1f} ms CPU "
-          f"({CPU_descent / (floor_int + floor_tab):.1f}x)")
+    n_rhs, n_rows = r_notable["n_rhs"], len(r_table["table"]["t"])
+    floor_int, floor_tab = n_rhs * 20 * 40e-9, n_rows * 20 * 45e-9
+    print(f"\nphysical floor, paper inflow, method {native.DEFAULT_METHOD!r} (~40 ns per element estimated; "
+          f"{t_el * 1e9:.0f} ns CPU measured in a 10,000-point call): integration {n_rhs} rate evaluations "
+          f"({r_notable['n_steps']} steps, {r_notable['n_steps_stiff']} of them ROS34PW2) x 20 elements = "
+          f"{floor_int * 1e3:.2f} ms (measured without the table: {cpu_notable * 1e3:.2f} ms CPU, "
+          f"{t_notable * 1e3:.2f} ms wall), table {n_rows:,} rows x 20 elements = {floor_tab * 1e3:.2f} ms; "
+          f"one descent with its table {(floor_int + floor_tab) * 1e3:.1f} ms of CPU, measured "
+          f"{CPU_descent * 1e3:.1f} ms CPU ({CPU_descent / (floor_int + floor_tab):.1f}x)")
 
 
 if __name__ == "__main__":

@@ -487,6 +487,15 @@ static void *row_worker(void *arg) {
     for (r = job->first; r < job->last; ++r) {
         double *row = job->table + AR_DESCENT_N_COLS * r;
         y[0] = row[1]; y[1] = row[2]; y[2] = row[5];
+        if (r >= job->first + 3) { /* the momentum root's guess: v_i extrapolated from the last three rows */
+            const double *p1 = row - AR_DESCENT_N_COLS, *p2 = p1 - AR_DESCENT_N_COLS, *p3 = p2 - AR_DESCENT_N_COLS;
+            double t = row[0], t1 = p1[0], t2 = p2[0], t3 = p3[0];
+            if (p1[19] > 0. && p2[19] > 0. && p3[19] > 0. && p1[14] == row[14] && p2[14] == row[14]
+                && p3[14] == row[14] && t3 < t2 && t2 < t1 && t1 < t) /* Lagrange, quadratic */
+                m.guess.v_i = p1[9] * (t - t2) * (t - t3) / ((t1 - t2) * (t1 - t3))
+                            + p2[9] * (t - t1) * (t - t3) / ((t2 - t1) * (t2 - t3))
+                            + p3[9] * (t - t1) * (t - t2) / ((t3 - t1) * (t3 - t2));
+        }
         if (output_row(&m, row[0], y, row[14], row[19] > 0., row) != AR_OK) { job->status = AR_ENUMERIC; break; }
     }
     ar_work_free(&wk);

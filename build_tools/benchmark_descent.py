@@ -94,7 +94,7 @@ def dynbem_point(design, V_c, omega, theta, rho, repeat):
     return t / n
 
 
-def ga_search(backend):
+def ga_search(backend, rtol=1e-4):
     """The GA notebook's search (same settings, seed 1): wall time and evaluations."""
     from scipy.optimize import differential_evolution
 
@@ -112,7 +112,7 @@ def ga_search(backend):
             self.wall_s += time.perf_counter() - t0
             return f
 
-    ev = Evaluator(Scenario(), rtol=1e-4)
+    ev = Evaluator(Scenario(), rtol=rtol)
     t0, c0 = time.perf_counter(), time.process_time()
     opt = differential_evolution(ev, [(2, 5), (1.0, 3.0), (0.05, 0.15), (-6.0, -2.0)],
                                  integrality=[True, False, False, False], vectorized=True,

@@ -133,8 +133,8 @@ def test_default_is_native_and_numpy_is_the_reference():
     assert fast.summary["omega_touchdown_rad_s"] == pytest.approx(ref.summary["omega_touchdown_rad_s"], rel=1e-4)
     assert fast.summary["n_rhs_evaluations"] != ref.summary["n_rhs_evaluations"]
     # the default method switched to ROS34PW2 for the stiff final glide, and its default-rtol touchdown
-    # state is as close to the tight-tolerance one as RK45's (measured: time 5e-5 / 2e-4, speed 1e-5
-    # / 1e-5, omega 1e-5 / 6e-7 relative)
+    # state is as close to the tight-tolerance one as RK45's (measured: time 2.5e-5 / 1.6e-4, speed
+    # 2e-7 / 1e-5, omega 2.5e-7 / 6.4e-7 relative)
     sc = Scenario().validate()
     auto, rk = native.run(Design(), sc, 1e-5, 0.05), native.run(Design(), sc, 1e-5, 0.05, "rk45")
     assert auto["n_steps_stiff"] > 0 and rk["n_steps_stiff"] == 0
@@ -180,6 +180,24 @@ def test_batch_of_200_random_designs_equals_numpy():
         np.testing.assert_allclose(fast[k], ref[k], rtol=1e-6, atol=1e-9, err_msg=k)
     np.testing.assert_allclose(fast["max_decel_m_s2"], ref["max_decel_m_s2"], rtol=2e-2)
     assert not fast["fallback"].any()
+
+
+def test_auto_method_is_as_accurate_as_rk45_near_the_stall_boundary():
+    """Designs near the GA optimum sit at the stall boundary: a slowly unstable stalled glide ends in
+    a late stall exit, so the touchdown speed amplifies the integration error.  The default method
+    ("auto", ROS34PW2 on the stiff glide at rtol / 100) must stay as close to the rtol 1e-10
+    reference as RK45 at the same rtol (at rtol / 10 its worst design here was 3x RK45's)."""
+    rng = np.random.default_rng(7)
+    n = 200
+    nb, R = rng.integers(4, 6, n).astype(float), rng.uniform(2.6, 3.0, n)
+    c, th = rng.uniform(0.13, 0.15, n), np.radians(rng.uniform(-2.9, -2.6, n))
+    sc = Scenario().validate()
+    ref = native.batch(nb, R, c, th, sc, 1e-10, 0.1, 20, method="rk45")["touchdown_speed_m_s"]
+    for rtol in (1e-4, 1e-5):
+        err = {m: np.abs(native.batch(nb, R, c, th, sc, rtol, 0.1, 20, method=m)["touchdown_speed_m_s"] / ref - 1)
+               for m in ("rk45", "auto")}
+        assert np.max(err["auto"]) <= 1.5 * np.max(err["rk45"]), (rtol, np.max(err["auto"]), np.max(err["rk45"]))
+        assert np.median(err["auto"]) <= 1.5 * np.median(err["rk45"]), rtol
 
 
 def test_batch_equals_single_compiled_descents_and_threads_do_not_matter():

@@ -1,18 +1,31 @@
 """The compiled fast path of the descent: ``ar_descent.c`` over the generated kernel, through ctypes.
 
-:func:`run` integrates one descent in C (Dormand-Prince 5(4) with scipy's tableau and step control,
-dense output, the deploy / flare / touchdown events located by Brent's method on the dense output to
-4 eps as ``solve_ivp`` does, the output table of ``DescentModel.outputs`` sampled like
-``simulate_descent``); :func:`batch` runs arrays of designs on worker threads and returns their
-summaries.  The rates are the generated functions of the physics core (``ar_model.c`` strings them
-together in ``DescentModel.rates``' order), with the momentum inflow warm-started from the previous
-root (secant, same termination tolerance as the bracketed solve, which stays the fallback).
+:func:`run` integrates one descent in C (method ``"auto"`` by default, below; dense output, the
+deploy / flare / touchdown events located by Brent's method on the dense output to 4 eps as
+``solve_ivp`` does, the output table of ``DescentModel.outputs`` sampled like ``simulate_descent``);
+:func:`batch` runs arrays of designs on worker threads and returns their summaries.  The rates are
+the generated functions of the physics core (``ar_model.c`` strings them together in
+``DescentModel.rates``' order), with the momentum inflow warm-started from the previous root
+(secant, same termination tolerance as the bracketed solve, which stays the fallback).
 
-Why Dormand-Prince and not an implicit method: the (v, omega) dynamics' time constants (~0.5 s) cap
-an explicit step near 3.3 x 0.5 s, and at the default tolerance the accuracy already asks for steps
-of that order over most of the descent, so a stiff method's Jacobians (3 more rate evaluations per
-step by differences, or a generated Jacobian per evaluation) would not pay; explicit RK also keeps
-the events and the dense output simple and bit-for-bit scipy's RK45.
+Integrators (:data:`METHODS`, ``ar_descent.c``): ``"rk45"``, scipy's Dormand-Prince 5(4) to the bit
+(tableau, step control, initial step, dense output); ``"ros34pw2"``, the L-stable Rosenbrock-W method
+of Rang & Angermann (2005), order 3(2), with a forward-difference Jacobian of the same rates and a
+cubic Hermite dense output; ``"auto"`` (default), RK45 switched to ROS34PW2 where the RK45 steps are
+set by stability and back (Hairer's stiffness estimate h |f(y_1) - f(Y_6)| / |y_1 - Y_6|).  Why: the
+spin dynamics d omega/dt = Q / I_rotor are stiff on the final glide (the (v, omega) Jacobian's fast
+eigenvalue reaches -8 s^-1 at omega ~ 80 rad/s, paper inflow), which caps RK45 at ~0.42 s steps there
+(~260 of its ~330 steps at any rtol 1e-3..1e-6), while during the spin-up and the stall exit the
+steps are set by accuracy, and there the bilinear polar table (kinks in the rates wherever an
+element crosses a 0.5 deg alpha row or a Re column) makes a high-order explicit pair the cheaper
+one: ROS34PW2 alone needs 3-4x more steps than RK45 there (Rodas4, order 4(3), 6 stages, did no
+better).  "auto" takes RK45's steps where they are short for accuracy and ROS34PW2's on the glide,
+at rtol / 100 there (``ar_descent.c``, AR_STIFF_TOL: at the same rtol its 10-15x longer steps let
+the error grow along the slowly unstable stalled glide of designs near the stall boundary, and the
+GA study then finds numerical stall exits), so that rtol keeps RK45's accuracy (tests/test_fast_path.py)
+and only the cost falls: at rtol 1e-5, 1,822 rate evaluations against RK45's 2,404 on the paper
+scenario, 1,309 against 1,204 with the momentum inflow (whose glide is less stiff), 1,745 against
+2,740 per random design in a batch; at rtol 1e-4 (the GA's) 1,027 against 2,632.
 
 The table's rows (one rotor evaluation each, the larger part of a descent's cost at the default
 output_dt) are independent and are evaluated on ``default_threads()`` threads.

@@ -381,7 +381,16 @@ static void fail(ArDescentResult *out, int status, const char *msg, double t) {
  * are set by stability (h rho > AR_STIFF_ENTER, near DOPRI5's stability boundary ~3.3 on the
  * negative real axis, for AR_STIFF_STEPS steps in a row: Hairer's stiffness detection in DOPRI5
  * with a shorter run), and back to RK45 when the Rosenbrock steps fall to h rho < AR_STIFF_LEAVE
- * (RK45 could take them) twice in a row.  Every segment starts with RK45. */
+ * (RK45 could take them) twice in a row.  Every segment starts with RK45.  The ROS34PW2 steps are
+ * controlled at AR_STIFF_TOL x (rtol, atol): where RK45's step is set by stability its local error
+ * lies far below the tolerance, while ROS34PW2's steps at the same tolerance, 10-15x longer, let
+ * the error grow along the slowly unstable stalled glide of designs near the stall boundary (the GA
+ * optimum: touchdown speed 5 % off at rtol 1e-5, and at rtol 1e-4 the GA finds designs whose stall
+ * exit is numerical); at rtol / 10 random designs are as accurate as with RK45 but near-boundary
+ * ones 3x less (worst case), at rtol / 100 both sets are as close to the rtol 1e-10 reference as
+ * RK45's at rtol (median, 99th percentile and worst of 200 designs each, rtol 1e-4 and 1e-5), and
+ * the GA study finds RK45's optimum: rtol keeps its meaning, only the cost falls. */
+#define AR_STIFF_TOL 0.01
 #define AR_STIFF_ENTER 2.5
 #define AR_STIFF_STEPS 3
 #define AR_STIFF_LEAVE 1.5
@@ -414,7 +423,8 @@ static int segment(Model *m, Solver *S, double t_bound, double flare_level, Step
         double a_v0 = -S->f[1], gn_td, gn_fl, t_td = INFINITY, t_fl = INFINITY, te;
         if (out->n_steps >= MAX_STEPS) { fail(out, AR_ENUMERIC, "too many steps at t = %.3f s", S->t); return -1; }
         int use_ros = S->method == AR_METHOD_ROS34PW2 || S->stiff;
-        if (!(use_ros ? ros_step(m, S, t_bound, rtol, atol, &out->n_rejected)
+        double tf = S->stiff ? AR_STIFF_TOL : 1.; /* AR_METHOD_AUTO's ROS34PW2 steps: rtol / 100 */
+        if (!(use_ros ? ros_step(m, S, t_bound, rtol * tf, atol * tf, &out->n_rejected)
                       : rk_step(m, S, t_bound, rtol, atol, &out->n_rejected))) {
             fail(out, AR_ENUMERIC, m->failed ? "the rates failed (non-finite) at t = %.3f s"
                                              : "step size underflow at t = %.3f s", S->t);
@@ -504,7 +514,8 @@ static void *row_worker(void *arg) {
 
 /* simulate_descent's table: each segment's dense output on linspace(t0, t1, n + 1), n = ceil((t1 -
  * t0)/dt) >= 1, its exact end states at both ends, h = 0 at a touchdown; the rows' outputs are
- * independent and are evaluated on s->table_threads threads (each its own work area) */
+ * independent and are evaluated on s->table_threads threads (each its own work area), the momentum
+ * root of a row warm-started from v_i extrapolated over the rows before it */
 static int make_table(Model *m, const Segment *seg, int n_seg, const Steps *st, double dt, int landed,
                       ArDescentResult *out) {
     long rows = 0, k, i, r = 0;

@@ -255,6 +255,14 @@ def main(argv=None):
     else:
         tgn, nn, fn = float("nan"), 0, float("nan")
     tgc, nc, fc, xc = ga_search("native")
+    default_method = native.DEFAULT_METHOD
+    try:  # the same search with the compiled RK45 (the default before "auto")
+        native.DEFAULT_METHOD = "rk45"
+        tgr, _, fr, xr = ga_search("native")
+    finally:
+        native.DEFAULT_METHOD = default_method
+    print(f"GA search, compiled rk45: {tgr:.2f} s, optimum {fr:.4f} m/s at N_b {xr[0]:.0f}, R {xr[1]:.4f} m, "
+          f"c {xr[2]:.4f} m, theta {xr[3]:.4f} deg")
     rows.append((f"GA search ({nc} evaluations, in-process)", tgn, tgc, "s", "<= 5 s"))
     print(f"GA optimum: numpy {fn:.4f} m/s ({nn} evaluations), compiled {fc:.4f} m/s at "
           f"N_b {xc[0]:.0f}, R {xc[1]:.4f} m, c {xc[2]:.4f} m, theta {xc[3]:.4f} deg")

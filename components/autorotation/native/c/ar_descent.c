@@ -119,7 +119,6 @@ static int rk_step(Model *m, Solver *S, double t_bound, double rtol, double atol
             yn[i] = S->y[i] + h * dy;
         }
         rates(m, yn, fn);
-        if (m->failed) return 0;
         for (i = 0; i < NY; ++i) K[6][i] = fn[i];
         for (i = 0; i < NY; ++i) {
             double e = 0.;
@@ -128,6 +127,10 @@ static int rk_step(Model *m, Solver *S, double t_bound, double rtol, double atol
             scale[i] = atol + fmax(fabs(S->y[i]), fabs(yn[i])) * rtol;
         }
         err_norm = rms_norm(err, scale);
+        if (m->failed || !isfinite(err_norm)) { /* rates failed at a stage: reject, as scipy does a NaN */
+            m->failed = 0;
+            err_norm = INFINITY;
+        }
         if (err_norm < 1.) {
             factor = err_norm == 0. ? AR_RK_MAX_FACTOR
                                     : fmin(AR_RK_MAX_FACTOR, AR_RK_SAFETY * pow(err_norm, -0.2));
@@ -401,7 +404,11 @@ static void switch_method(Solver *S) { /* after each accepted step */
         if (S->n_hint >= AR_STIFF_STEPS) { S->stiff = 1; S->n_hint = 0; S->n_accepted = 0; }
     } else {
         S->n_hint = hr < AR_STIFF_LEAVE ? S->n_hint + 1 : 0;
-        if (S->n_hint >= 2) { S->stiff = 0; S->n_hint = 0; }
+        if (S->n_hint >= 2) { /* back to RK45, from a step inside its stability region */
+            S->stiff = 0;
+            S->n_hint = 0;
+            if (S->rho > 0. && S->h_abs * S->rho > AR_STIFF_LEAVE) S->h_abs = AR_STIFF_LEAVE / S->rho;
+        }
     }
 }
 

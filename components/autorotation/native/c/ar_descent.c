@@ -189,6 +189,7 @@ static void dense(const Step *st, double t, double *y) {
  * vanish.  A W-method keeps its order with any matrix J: here the forward-difference Jacobian of the
  * same rates (one implementation of the physics) in its (v, omega) columns, 2 rate evaluations per
  * step; the h column (d rates / dh through the air density, ~1e-4 s^-2) is neither stiff nor needed.
+ * (Reusing one Jacobian for 3 steps, as a W-method may, cost more: the rejections rose by 25 %.)
  * Dense output: the cubic Hermite interpolant of (y_0, f_0, y_1, f_1) (order 3, as the method).
  * Step control as rodas.f: h_new = h / max(1/6, min(5, err^(1/3) / 0.9)) with Gustafsson's
  * predictive controller, no increase right after a rejection; a stage whose rates fail (e.g. no

@@ -129,3 +129,35 @@ def test_kernel_generation_is_deterministic(tmp_path):
     b = codegen.write_kernel(tmp_path / "b")
     assert a == b
     assert (tmp_path / "a" / "polar.bin").stat().st_size == 8 * 2 * 721 * 173
+
+
+def test_ros34pw2_tableau_has_order_3_with_any_jacobian():
+    """codegen's ROS34PW2 tableau (transformed from Rang & Angermann's coefficients) integrates a
+    smooth nonlinear ODE (van der Pol, mu = 2) with global order 3 both with the exact Jacobian and
+    with a wrong one (the W-method property the compiled descent relies on: its Jacobian is a
+    difference quotient without the h column), and its embedded estimate is of order 2."""
+    from scipy.integrate import solve_ivp
+
+    t = codegen.ros34pw2()
+    A, C, m, E, g = t["A"], t["C"], t["m"], t["E"], t["gamma"]
+    f = lambda y: np.array([y[1], 2.0 * (1 - y[0] ** 2) * y[1] - y[0]])
+    jac = lambda y: np.array([[0.0, 1.0], [-4.0 * y[0] * y[1] - 1.0, 2.0 * (1 - y[0] ** 2)]])
+    y0, T = np.array([2.0, 0.0]), 1.0
+    ref = solve_ivp(lambda _, y: f(y), (0, T), y0, method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
+
+    def run(n, wrong):
+        h, y, est = T / n, y0.copy(), 0.0
+        for _ in range(n):
+            J = jac(y) * 1.1 + 0.3 if wrong else jac(y)
+            M = np.eye(2) / (h * g) - J
+            K = np.zeros((4, 2))
+            for i in range(4):
+                K[i] = np.linalg.solve(M, f(y + A[i, :i] @ K[:i]) + (C[i, :i] @ K[:i]) / h)
+            est = max(est, np.linalg.norm(E @ K))
+            y = y + m @ K
+        return np.linalg.norm(y - ref), est
+
+    for wrong in (False, True):
+        (e1, s1), (e2, s2) = run(40, wrong), run(80, wrong)
+        assert 2.7 < np.log2(e1 / e2) < 3.3, (wrong, e1, e2)
+        assert 2.6 < np.log2(s1 / s2) < 3.4, (wrong, s1, s2)  # local error estimate ~ h^3

@@ -385,7 +385,10 @@ static void fail(ArDescentResult *out, int status, const char *msg, double t) {
  * are set by stability (h rho > AR_STIFF_ENTER, near DOPRI5's stability boundary ~3.3 on the
  * negative real axis, for AR_STIFF_STEPS steps in a row: Hairer's stiffness detection in DOPRI5
  * with a shorter run), and back to RK45 when the Rosenbrock steps fall to h rho < AR_STIFF_LEAVE
- * (RK45 could take them) twice in a row.  Every segment starts with RK45.  The ROS34PW2 steps are
+ * (RK45 could take them) twice in a row, judged on the step ROS34PW2's controller proposes next and
+ * only after AR_STIFF_MIN_STEPS steps (its first steps after the switch, at rtol / 100 below, are
+ * short and still growing: judged on the steps taken from the first one, a loose rtol made the two
+ * methods take turns every few steps).  Every segment starts with RK45.  The ROS34PW2 steps are
  * controlled at AR_STIFF_TOL x (rtol, atol): where RK45's step is set by stability its local error
  * lies far below the tolerance, while ROS34PW2's steps at the same tolerance, 10-15x longer, let
  * the error grow along the slowly unstable stalled glide of designs near the stall boundary (the GA
@@ -398,13 +401,14 @@ static void fail(ArDescentResult *out, int status, const char *msg, double t) {
 #define AR_STIFF_ENTER 2.5
 #define AR_STIFF_STEPS 3
 #define AR_STIFF_LEAVE 1.5
+#define AR_STIFF_MIN_STEPS 4
 static void switch_method(Solver *S) { /* after each accepted step */
-    double hr = fabs(S->last.h) * S->rho;
+    double hr = fabs(S->last.h) * S->rho; /* RK45's step taken */
     if (!S->stiff) {
         S->n_hint = hr > AR_STIFF_ENTER ? S->n_hint + 1 : 0;
         if (S->n_hint >= AR_STIFF_STEPS) { S->stiff = 1; S->n_hint = 0; S->n_accepted = 0; }
-    } else {
-        S->n_hint = hr < AR_STIFF_LEAVE ? S->n_hint + 1 : 0;
+    } else if (S->n_accepted >= AR_STIFF_MIN_STEPS) { /* judged on the step proposed next */
+        S->n_hint = S->h_abs * S->rho < AR_STIFF_LEAVE ? S->n_hint + 1 : 0;
         if (S->n_hint >= 2) { /* back to RK45, from a step inside its stability region */
             S->stiff = 0;
             S->n_hint = 0;

@@ -23,9 +23,11 @@ better).  "auto" takes RK45's steps where they are short for accuracy and ROS34P
 at rtol / 100 there (``ar_descent.c``, AR_STIFF_TOL: at the same rtol its 10-15x longer steps let
 the error grow along the slowly unstable stalled glide of designs near the stall boundary, and the
 GA study then finds numerical stall exits), so that rtol keeps RK45's accuracy (tests/test_fast_path.py)
-and only the cost falls: at rtol 1e-5, 1,822 rate evaluations against RK45's 2,404 on the paper
-scenario, 1,309 against 1,204 with the momentum inflow (whose glide is less stiff), 1,745 against
-2,740 per random design in a batch; at rtol 1e-4 (the GA's) 1,027 against 2,632.
+and only the cost falls: at rtol 1e-5, 1,924 rate evaluations against RK45's 2,404 on the paper
+scenario, 1,345 against 1,204 with the momentum inflow (whose glide is less stiff), 1,678 against
+2,549 per random design in a batch; at rtol 1e-4 (the GA's) 893 against 2,459.  Below rtol 1e-6
+"auto" costs 10-35 % more than RK45 (ROS34PW2 at rtol / 100 is no match for RK45 there), at
+rtol 1e-12 it never leaves RK45.
 
 The table's rows (one rotor evaluation each, the larger part of a descent's cost at the default
 output_dt) are independent and are evaluated on ``default_threads()`` threads.

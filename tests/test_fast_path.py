@@ -1,7 +1,8 @@
 """The compiled fast path (C descent over the generated kernel) against the numpy reference.
 
-Both paths integrate the same rates; at rtol 1e-12 (compiled) and 1e-11 / 1e-10 (numpy LSODA,
-paper / momentum inflow) their own integration errors in the summary are below 1e-6 (the second
+Both paths integrate the same rates; at rtol 1e-12 (compiled, default method "auto") and 1e-11 /
+1e-10 (numpy LSODA, paper / momentum inflow) their own integration errors in the summary are below
+1e-6 (the second
 a_v peak, at the sharp exit from the stall, is the most sensitive figure: LSODA's moves by 1e-6
 between rtol 1e-10 and 1e-11), so the summaries must agree to 1e-6 relative: touchdown speed, time
 and omega, deploy state, CdR, and the peaks.  The peaks are maxima of the sampled table, and the
@@ -9,6 +10,14 @@ sample grid of the deployed segment is linspace(t_deploy, t_end): touchdown time
 1e-8 relative shift the samples by ~1e-6 s, which on a sharp peak moves a sampled maximum by
 ~1e-6; so each peak is compared as the vertex of the parabola through its three samples (the
 continuous maximum, insensitive to where the samples fall).
+
+The compiled default integrator ("auto") is RK45 switched to the Rosenbrock-W method ROS34PW2 where
+the RK45 steps are set by stability; at rtol 1e-12 the steps are set by accuracy everywhere, so it
+stays on RK45 there: the ROS34PW2 path (its steps, Hermite dense output, events and table) is
+compared on its own at rtol 1e-12 too (the peaks at the stall exit are the most sensitive figures:
+at 1e-11 the momentum a_ang peak is off by 1.3e-6, at 1e-10 the paper a_v peak by 2e-6, RK45's by
+7e-6), and "auto" at the default rtol, where it does switch, in
+test_default_is_native_and_numpy_is_the_reference.
 """
 from __future__ import annotations
 
@@ -22,7 +31,8 @@ import pytest
 from autorotation.native import descent as native
 from autorotation.native.library import NativeUnavailable
 from autorotation.physics.rotor import Rotor, RotorGeometry
-from autorotation.simulation.descent import Design, Scenario, simulate_batch, simulate_descent
+from autorotation.simulation.descent import (Design, Scenario, _simulate_descent_native, simulate_batch,
+                                             simulate_descent)
 
 try:
     native.kernel()
@@ -31,7 +41,7 @@ except NativeUnavailable as e:  # pragma: no cover - CI has gcc
 
 SUMMARY_KEYS = ("touchdown_speed_m_s", "touchdown_time_s", "omega_touchdown_rad_s", "deploy_height_m",
                 "deploy_speed_m_s", "cdr_max", "cdr_final", "total_mass_kg")
-RTOL_NATIVE = 1e-12
+RTOL_NATIVE = {"auto": 1e-12, "ros34pw2": 1e-12}
 RTOL_NUMPY = {"paper": 1e-11, "momentum": 1e-10}  # LSODA; the momentum reference costs ~1.5 min
 
 
@@ -81,12 +91,24 @@ CASES = [("paper", "thesis", None), ("paper", "thesis", 20.0), ("paper", "isa", 
          ("paper", "isa", 20.0), ("momentum", "thesis", None), ("momentum", "isa", 20.0)]
 
 
+_REFERENCES = {}
+
+
+def _reference(inflow, atmosphere, flare):
+    """The numpy reference of a case (computed once per test session: the momentum one costs ~1.5 min)."""
+    key = (inflow, atmosphere, flare)
+    if key not in _REFERENCES:
+        sc = Scenario(inflow=inflow, atmosphere=atmosphere, flare_height_m=flare)
+        _REFERENCES[key] = simulate_descent(Design(), sc, rtol=RTOL_NUMPY[inflow], backend="numpy")
+    return _REFERENCES[key]
+
+
+@pytest.mark.parametrize("method", ["auto", "ros34pw2"])
 @pytest.mark.parametrize("inflow, atmosphere, flare", CASES, ids=lambda v: str(v))
-def test_paper_scenario_summary_equals_numpy(inflow, atmosphere, flare):
+def test_paper_scenario_summary_equals_numpy(inflow, atmosphere, flare, method):
     sc = Scenario(inflow=inflow, atmosphere=atmosphere, flare_height_m=flare)
-    fast = simulate_descent(Design(), sc, rtol=RTOL_NATIVE, backend="native")
-    ref = simulate_descent(Design(), sc, rtol=RTOL_NUMPY[inflow], backend="numpy")
-    _compare(fast, ref)
+    fast = _simulate_descent_native(Design(), sc.validate(), RTOL_NATIVE[method], 0.05, method)
+    _compare(fast, _reference(inflow, atmosphere, flare))
 
 
 @pytest.mark.parametrize("atmosphere, dT, mass_factor", [("thesis", 15.0, 0.95), ("isa", -15.0, 1.05)],
@@ -96,12 +118,12 @@ def test_off_standard_day_and_mass_dispersion_equal_numpy(atmosphere, dT, mass_f
     numpy, and they change it (a hot, light descent is not the nominal one)."""
     sc = Scenario(atmosphere=atmosphere, temperature_offset_K=dT, mass_factor=mass_factor,
                   flare_height_m=20.0, h0_m=400.0)
-    fast = simulate_descent(Design(), sc, rtol=RTOL_NATIVE, backend="native")
+    fast = simulate_descent(Design(), sc, rtol=RTOL_NATIVE["auto"], backend="native")
     assert fast.summary["n_rhs_evaluations"] != simulate_descent(Design(), sc, backend="numpy").summary[
         "n_rhs_evaluations"]  # really the compiled path
     _compare(fast, simulate_descent(Design(), sc, rtol=RTOL_NUMPY["paper"], backend="numpy"))
     nominal = simulate_descent(Design(), Scenario(atmosphere=atmosphere, flare_height_m=20.0, h0_m=400.0),
-                               rtol=RTOL_NATIVE, backend="native").summary
+                               rtol=RTOL_NATIVE["auto"], backend="native").summary
     assert fast.summary["total_mass_kg"] == pytest.approx(nominal["total_mass_kg"] * mass_factor, rel=1e-15)
     assert abs(fast.summary["touchdown_time_s"] / nominal["touchdown_time_s"] - 1) > 1e-3
 
@@ -125,7 +147,7 @@ OPTION_CASES = {
 @pytest.mark.parametrize("case", list(OPTION_CASES))
 def test_inflow_option_summary_equals_numpy(case):
     sc = Scenario(**{"h0_m": 150.0, **OPTION_CASES[case]})
-    fast = simulate_descent(Design(), sc, rtol=RTOL_NATIVE, backend="native")
+    fast = simulate_descent(Design(), sc, rtol=RTOL_NATIVE["auto"], backend="native")
     ref = simulate_descent(Design(), sc, rtol=1e-10, backend="numpy")
     _compare(fast, ref)
 
@@ -163,7 +185,22 @@ def test_default_is_native_and_numpy_is_the_reference():
     ref = simulate_descent(backend="numpy")
     # different integrators at the default rtol 1e-5: close, not equal
     assert fast.summary["touchdown_speed_m_s"] == pytest.approx(ref.summary["touchdown_speed_m_s"], rel=1e-4)
+    assert fast.summary["touchdown_time_s"] == pytest.approx(ref.summary["touchdown_time_s"], rel=1e-4)
+    assert fast.summary["omega_touchdown_rad_s"] == pytest.approx(ref.summary["omega_touchdown_rad_s"], rel=1e-4)
     assert fast.summary["n_rhs_evaluations"] != ref.summary["n_rhs_evaluations"]
+    # the default method switched to ROS34PW2 for the stiff final glide, and its default-rtol touchdown
+    # state is as close to the tight-tolerance one as RK45's (measured: time 2.5e-5 / 1.6e-4, speed
+    # 2e-7 / 1e-5, omega 2.5e-7 / 6.4e-7 relative)
+    sc = Scenario().validate()
+    auto, rk = native.run(Design(), sc, 1e-5, 0.05), native.run(Design(), sc, 1e-5, 0.05, "rk45")
+    assert auto["n_steps_stiff"] > 0 and rk["n_steps_stiff"] == 0
+    assert auto["n_rhs"] < rk["n_rhs"]
+    tight = native.run(Design(), sc, 1e-12, 0.05, "rk45")
+    for r in (auto, rk):
+        for col in ("t", "v", "omega"):
+            assert r["table"][col][-1] == pytest.approx(tight["table"][col][-1], rel=5e-4), col
+    with pytest.raises(ValueError, match="method"):
+        native.run(Design(), sc, 1e-5, 0.05, "euler")
     with pytest.raises(ValueError, match="backend"):
         simulate_descent(backend="fortran")
     with pytest.raises(ValueError, match="theta_schedule"):
@@ -199,6 +236,24 @@ def test_batch_of_200_random_designs_equals_numpy():
         np.testing.assert_allclose(fast[k], ref[k], rtol=1e-6, atol=1e-9, err_msg=k)
     np.testing.assert_allclose(fast["max_decel_m_s2"], ref["max_decel_m_s2"], rtol=2e-2)
     assert not fast["fallback"].any()
+
+
+def test_auto_method_is_as_accurate_as_rk45_near_the_stall_boundary():
+    """Designs near the GA optimum sit at the stall boundary: a slowly unstable stalled glide ends in
+    a late stall exit, so the touchdown speed amplifies the integration error.  The default method
+    ("auto", ROS34PW2 on the stiff glide at rtol / 100) must stay as close to the rtol 1e-10
+    reference as RK45 at the same rtol (at rtol / 10 its worst design here was 3x RK45's)."""
+    rng = np.random.default_rng(7)
+    n = 200
+    nb, R = rng.integers(4, 6, n).astype(float), rng.uniform(2.6, 3.0, n)
+    c, th = rng.uniform(0.13, 0.15, n), np.radians(rng.uniform(-2.9, -2.6, n))
+    sc = Scenario().validate()
+    ref = native.batch(nb, R, c, th, sc, 1e-10, 0.1, 20, method="rk45")["touchdown_speed_m_s"]
+    for rtol in (1e-4, 1e-5):
+        err = {m: np.abs(native.batch(nb, R, c, th, sc, rtol, 0.1, 20, method=m)["touchdown_speed_m_s"] / ref - 1)
+               for m in ("rk45", "auto")}
+        assert np.max(err["auto"]) <= 1.5 * np.max(err["rk45"]), (rtol, np.max(err["auto"]), np.max(err["rk45"]))
+        assert np.median(err["auto"]) <= 1.5 * np.median(err["rk45"]), rtol
 
 
 def test_batch_equals_single_compiled_descents_and_threads_do_not_matter():

@@ -1,18 +1,33 @@
 """The compiled fast path of the descent: ``ar_descent.c`` over the generated kernel, through ctypes.
 
-:func:`run` integrates one descent in C (Dormand-Prince 5(4) with scipy's tableau and step control,
-dense output, the deploy / flare / touchdown events located by Brent's method on the dense output to
-4 eps as ``solve_ivp`` does, the output table of ``DescentModel.outputs`` sampled like
-``simulate_descent``); :func:`batch` runs arrays of designs on worker threads and returns their
-summaries.  The rates are the generated functions of the physics core (``ar_model.c`` strings them
-together in ``DescentModel.rates``' order), with the momentum inflow warm-started from the previous
-root (secant, same termination tolerance as the bracketed solve, which stays the fallback).
+:func:`run` integrates one descent in C (method ``"auto"`` by default, below; dense output, the
+deploy / flare / touchdown events located by Brent's method on the dense output to 4 eps as
+``solve_ivp`` does, the output table of ``DescentModel.outputs`` sampled like ``simulate_descent``);
+:func:`batch` runs arrays of designs on worker threads and returns their summaries.  The rates are
+the generated functions of the physics core (``ar_model.c`` strings them together in
+``DescentModel.rates``' order), with the momentum inflow warm-started from the previous root
+(secant, same termination tolerance as the bracketed solve, which stays the fallback).
 
-Why Dormand-Prince and not an implicit method: the (v, omega) dynamics' time constants (~0.5 s) cap
-an explicit step near 3.3 x 0.5 s, and at the default tolerance the accuracy already asks for steps
-of that order over most of the descent, so a stiff method's Jacobians (3 more rate evaluations per
-step by differences, or a generated Jacobian per evaluation) would not pay; explicit RK also keeps
-the events and the dense output simple and bit-for-bit scipy's RK45.
+Integrators (:data:`METHODS`, ``ar_descent.c``): ``"rk45"``, scipy's Dormand-Prince 5(4) to the bit
+(tableau, step control, initial step, dense output); ``"ros34pw2"``, the L-stable Rosenbrock-W method
+of Rang & Angermann (2005), order 3(2), with a forward-difference Jacobian of the same rates and a
+cubic Hermite dense output; ``"auto"`` (default), RK45 switched to ROS34PW2 where the RK45 steps are
+set by stability and back (Hairer's stiffness estimate h |f(y_1) - f(Y_6)| / |y_1 - Y_6|).  Why: the
+spin dynamics d omega/dt = Q / I_rotor are stiff on the final glide (the (v, omega) Jacobian's fast
+eigenvalue reaches -8 s^-1 at omega ~ 80 rad/s, paper inflow), which caps RK45 at ~0.42 s steps there
+(~260 of its ~330 steps at any rtol 1e-3..1e-6), while during the spin-up and the stall exit the
+steps are set by accuracy, and there the bilinear polar table (kinks in the rates wherever an
+element crosses a 0.5 deg alpha row or a Re column) makes a high-order explicit pair the cheaper
+one: ROS34PW2 alone needs 3-4x more steps than RK45 there (Rodas4, order 4(3), 6 stages, did no
+better).  "auto" takes RK45's steps where they are short for accuracy and ROS34PW2's on the glide,
+at rtol / 100 there (``ar_descent.c``, AR_STIFF_TOL: at the same rtol its 10-15x longer steps let
+the error grow along the slowly unstable stalled glide of designs near the stall boundary, and the
+GA study then finds numerical stall exits), so that rtol keeps RK45's accuracy (tests/test_fast_path.py)
+and only the cost falls: at rtol 1e-5, 1,924 rate evaluations against RK45's 2,404 on the paper
+scenario, 1,345 against 1,204 with the momentum inflow (whose glide is less stiff), 1,678 against
+2,549 per random design in a batch; at rtol 1e-4 (the GA's) 893 against 2,459.  Below rtol 1e-6
+"auto" costs 10-35 % more than RK45 (ROS34PW2 at rtol / 100 is no match for RK45 there), at
+rtol 1e-12 it never leaves RK45.
 
 The table's rows (one rotor evaluation each, the larger part of a descent's cost at the default
 output_dt) are independent and are evaluated on ``default_threads()`` threads.
@@ -39,6 +54,8 @@ BATCH_COLUMNS = ("touchdown_time_s touchdown_speed_m_s omega_touchdown_rad_s dep
                  "deploy_speed_m_s max_decel_m_s2 total_mass_kg status n_rhs landed").split()
 T_MAX_S = 1e5  # as simulate_descent: the ground must be reached within 1e5 s of deployment
 MAX_SECTIONS, MAX_BLADES = 1000, 64  # codegen's bounds of the C kernel (beyond them: numpy path)
+METHODS = {"rk45": 0, "ros34pw2": 1, "auto": 2}  # the integrators of ar_descent.c (AR_METHOD_*)
+DEFAULT_METHOD = "auto"
 
 _D, _I, _L = ctypes.c_double, ctypes.c_int, ctypes.c_long
 _P = ctypes.POINTER(ctypes.c_double)
@@ -51,9 +68,8 @@ class ArScenario(ctypes.Structure):
                 ("theta_flare", _D), ("atmosphere", _I), ("stage_mass", _D), ("drag_area", _D),
                 ("rtol", _D), ("atol", _D), ("output_dt", _D), ("t_max", _D), ("table_threads", _I),
                 ("temperature_offset", _D), ("mass_factor", _D),
-
                 ("tip_loss", _I), ("induced_power_factor", _D), ("ground_effect", _I), ("rotor_height", _D),
-                ("dynamic_inflow", _I)]
+                ("dynamic_inflow", _I), ("method", _I)]
 
 
 class ArDescentResult(ctypes.Structure):
@@ -61,7 +77,7 @@ class ArDescentResult(ctypes.Structure):
 
     _fields_ = [("status", _I), ("message", ctypes.c_char * 256), ("landed", _I), ("flared", _I),
                 ("flare_time", _D), ("n_rhs", _L), ("n_steps", _L), ("n_rejected", _L), ("n_warm", _L),
-                ("n_cold", _L), ("deploy_time", _D), ("deploy_height", _D), ("deploy_speed", _D),
+                ("n_cold", _L), ("n_steps_stiff", _L), ("deploy_time", _D), ("deploy_height", _D), ("deploy_speed", _D),
                 ("touchdown_time", _D), ("touchdown_speed", _D), ("omega_touchdown", _D),
                 ("max_decel_steps", _D), ("total_mass", _D), ("n_rows", _I), ("table", _P)]
 
@@ -144,8 +160,16 @@ def supports(nb, n_sections) -> bool:
     return int(n_sections) <= MAX_SECTIONS and float(np.max(nb)) <= MAX_BLADES
 
 
-def scenario_struct(sc, rtol, output_dt) -> ArScenario:
-    """The C scenario of a validated :class:`~autorotation.simulation.descent.Scenario`."""
+def _method(method) -> int:
+    method = DEFAULT_METHOD if method is None else method
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {tuple(METHODS)}, got {method!r}")
+    return METHODS[method]
+
+
+def scenario_struct(sc, rtol, output_dt, method=None) -> ArScenario:
+    """The C scenario of a validated :class:`~autorotation.simulation.descent.Scenario`; method: the
+    integrator (:data:`METHODS`, default :data:`DEFAULT_METHOD`)."""
     flare = sc.flare_height_m is not None
     return ArScenario(h0=sc.h0_m, v0=sc.v0_m_s, t_deploy=sc.t_deploy_s, flare=int(flare),
                       h_flare=float(sc.flare_height_m) if flare else 0.0, theta_flare=sc.flare_theta_rad,
@@ -153,20 +177,21 @@ def scenario_struct(sc, rtol, output_dt) -> ArScenario:
                       drag_area=sc.stage.drag_area_m2, rtol=rtol, atol=rtol, output_dt=output_dt,
                       t_max=T_MAX_S, table_threads=default_threads(),
                       temperature_offset=sc.temperature_offset_K, mass_factor=sc.mass_factor,
-
                       tip_loss=int(sc.tip_loss),
                       induced_power_factor=sc.induced_power_factor, ground_effect=int(sc.ground_effect),
-                      rotor_height=sc.rotor_height_m, dynamic_inflow=int(sc.dynamic_inflow))
+                      rotor_height=sc.rotor_height_m, dynamic_inflow=int(sc.dynamic_inflow),
+                      method=_method(method))
 
 
-def run(design, sc, rtol, output_dt) -> dict:
-    """One descent in C: dict(table=dict of columns, flare_time, inertia, mass, and the counters)."""
+def run(design, sc, rtol, output_dt, method=None) -> dict:
+    """One descent in C: dict(table=dict of columns, flare_time, inertia, mass, and the counters);
+    method: the integrator (:data:`METHODS`, default :data:`DEFAULT_METHOD`)."""
     k = kernel()
     rotor = k.rotor(design.nb, design.radius_m, design.chord_m, design.root_cutout_m, design.n_sections,
                     sc.inflow)
     res = ArDescentResult()
     k.lib.ar_api_descent(k._ctx, ctypes.byref(rotor), float(design.theta_rad),
-                         ctypes.byref(scenario_struct(sc, rtol, output_dt)), ctypes.byref(res))
+                         ctypes.byref(scenario_struct(sc, rtol, output_dt, method)), ctypes.byref(res))
     try:
         if res.status != 0:
             raise RuntimeError(f"descent integration failed: {res.message.decode()}")
@@ -177,7 +202,8 @@ def run(design, sc, rtol, output_dt) -> dict:
     return dict(table={c: data[:, i] for i, c in enumerate(COLUMNS)},
                 flare_time=res.flare_time if res.flared else None, landed=bool(res.landed),
                 inertia=rotor.inertia, mass=res.total_mass, n_rhs=res.n_rhs, n_steps=res.n_steps,
-                n_rejected=res.n_rejected, n_warm=res.n_warm, n_cold=res.n_cold)
+                n_rejected=res.n_rejected, n_warm=res.n_warm, n_cold=res.n_cold,
+                n_steps_stiff=res.n_steps_stiff)
 
 
 def default_threads() -> int:
@@ -192,7 +218,7 @@ def default_threads() -> int:
     return max(1, min(2, n))
 
 
-def batch(nb, R, c, theta, sc, rtol, root_cutout_m, n_sections, threads=None) -> dict:
+def batch(nb, R, c, theta, sc, rtol, root_cutout_m, n_sections, threads=None, method=None) -> dict:
     """N designs (float arrays (N,)) through the C descent on ``threads`` threads; a dict of (N,)
     arrays named as :data:`BATCH_COLUMNS` (status 0 = ok)."""
     k = kernel()
@@ -201,7 +227,7 @@ def batch(nb, R, c, theta, sc, rtol, root_cutout_m, n_sections, threads=None) ->
     out = np.empty((n, len(BATCH_COLUMNS)))
     k.lib.ar_api_descent_batch(k._ctx, n, *(a.ctypes.data_as(_P) for a in arr), float(root_cutout_m),
                                int(n_sections), INFLOW[sc.inflow],
-                               ctypes.byref(scenario_struct(sc, rtol, 0.0)),
+                               ctypes.byref(scenario_struct(sc, rtol, 0.0, method)),
                                int(threads if threads is not None else default_threads()),
                                out.ctypes.data_as(_P))
     return {col: out[:, i].copy() for i, col in enumerate(BATCH_COLUMNS)}

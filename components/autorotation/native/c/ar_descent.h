@@ -5,7 +5,10 @@
  * generated function of ar_generated.c called through ar_model.c; this file holds numerical methods
  * only: the Dormand-Prince 5(4) pair with its free 4th-order dense output (the tableau, error
  * estimate, step control and initial step of scipy.integrate.RK45 / solve_ivp; Hairer, Norsett &
- * Wanner, Solving ODEs I, sec. II.4-II.6), the scenario's events (deployment at t_deploy as a
+ * Wanner, Solving ODEs I, sec. II.4-II.6), the Rosenbrock-W method ROS34PW2 (Rang & Angermann
+ * 2005; Hairer & Wanner, Solving ODEs II, sec. IV.7) with a forward-difference Jacobian of the same
+ * rates and a cubic Hermite dense output, the automatic switch between the two (AR_METHOD_AUTO:
+ * ROS34PW2 where the RK45 step is set by stability), the scenario's events (deployment at t_deploy as a
  * segment end, flare at h = h_flare and touchdown at h = 0 located on the dense output by Brent's
  * method to 4 eps, as solve_ivp does), the output table sampled like simulate_descent, and a batch
  * loop over designs on worker threads.
@@ -42,7 +45,13 @@ typedef struct {
     int ground_effect;             /* Cheeseman-Bennett factor at z = max(h, 0) + rotor_height */
     double rotor_height;           /* m, rotor disk above the stage's lowest point */
     int dynamic_inflow;            /* v_i a 4th state (one-state dynamic inflow), 0 at deployment */
+    int method;                    /* the integrator: AR_METHOD_RK45, _ROS34PW2 or _AUTO */
 } ArScenario;
+
+/* integrators of ar_descent_run */
+#define AR_METHOD_RK45 0     /* Dormand-Prince 5(4), scipy's RK45 to the bit */
+#define AR_METHOD_ROS34PW2 1 /* ROS34PW2, order 3(2) L-stable Rosenbrock-W (Rang & Angermann 2005) */
+#define AR_METHOD_AUTO 2     /* RK45, switched to ROS34PW2 where the steps are set by stability */
 
 typedef struct {
     int status;                    /* AR_OK, AR_EINPUT, AR_ENUMERIC */
@@ -50,6 +59,7 @@ typedef struct {
     int landed, flared;
     double flare_time;             /* s (NAN without a flare) */
     long n_rhs, n_steps, n_rejected, n_warm, n_cold;
+    long n_steps_stiff;            /* accepted steps taken by ROS34PW2 */
     /* summary (also without a table) */
     double deploy_time, deploy_height, deploy_speed, touchdown_time, touchdown_speed, omega_touchdown;
     double max_decel_steps;        /* max a_v over the starts of the accepted deployed steps */

@@ -44,6 +44,8 @@ def one_line_error(code, err, *needles):
     (["--theta-deg", "40"], "--theta-deg must lie in [-30, 30] deg"),
     (["--flare-height", "20", "--flare-theta-deg", "40"], "--flare-theta-deg must lie in"),
     (["--rtol", "5"], "--rtol must lie in"),
+    (["--temperature-offset", "150"], "--temperature-offset must lie in [-100, 100] K, got 150.0"),
+    (["--mass-factor", "0"], "--mass-factor must lie in [0.1, 10], got 0.0"),
 ])
 def test_invalid_values_name_the_flag(capsys, argv, needle):
     code, out, err = run(capsys, "descent", *argv)
@@ -106,6 +108,23 @@ def test_the_paper_scenario_prints_no_warning(capsys):
 
 
 # --- item 6: surprising physics said where it happens -------------------------------------------
+def test_dispersion_flags_reach_the_descent_and_the_cosimulation(capsys):
+    """--temperature-offset / --mass-factor set the Scenario of both commands: the heavier stage on
+    a cold day lands at another time, heavier, and the FMU co-simulation follows the descent (a cold
+    day: +15 K with +5 % mass lies next to the stall boundary, where the master's coupling error
+    alone moves the stall exit by ~2 %)."""
+    _, out, _ = run(capsys, "descent", "--json")
+    nominal = json.loads(out)
+    _, out, _ = run(capsys, "descent", "--mass-factor", "1.05", "--temperature-offset", "-15", "--json")
+    hot = json.loads(out)
+    assert hot["total_mass_kg"] == pytest.approx(1.05 * nominal["total_mass_kg"], rel=1e-12)
+    assert hot["touchdown_time_s"] != pytest.approx(nominal["touchdown_time_s"], rel=1e-3)
+    code, out, _ = run(capsys, "cosim", "--mass-factor", "1.05", "--temperature-offset", "-15", "--json")
+    assert code == 0
+    cos = json.loads(out)
+    assert cos["touchdown_speed_m_s"] == pytest.approx(hot["touchdown_speed_m_s"], rel=0.005)
+
+
 def test_stalled_descent_is_flagged(capsys):
     # the README's example: the ISA density tips the design over the stall boundary
     code, out, err = run(capsys, "descent", "--inflow", "momentum", "--atmosphere", "isa",

@@ -39,6 +39,8 @@ FLAG_NAMES = {
     "max_g": "--max-g", "rate_limit_deg_s": "--rate-limit-deg-s",
     "theta_min_deg": "--theta-min-deg", "theta_max_deg": "--theta-max-deg",
     "max_touchdown_speed_m_s": "--max-touchdown-speed", "n_elements": "--elements",
+    "temperature_offset_K": "--temperature-offset", "mass_factor": "--mass-factor",
+    "induced_power_factor": "--induced-power-factor",
 }
 _FLAG_RE = re.compile(r"(?<![\w-])(" + "|".join(sorted(map(re.escape, FLAG_NAMES), key=len,
                                                            reverse=True)) + r")(?![\w-])")
@@ -103,11 +105,17 @@ def add_design_options(p: argparse.ArgumentParser, flare_theta_help=None):
     s.add_argument("--ground-effect", action="store_true",
                    help="Cheeseman-Bennett ground effect on the induced velocity")
     s.add_argument("--dynamic-inflow", action="store_true",
-                   help="one-state dynamic inflow (apparent-mass lag of v_i; descent and optimal "
-                        "flare, not the FMU co-simulation)")
+                   help="one-state dynamic inflow (apparent-mass lag of v_i; descent, FMU "
+                        "co-simulation and optimal flare)")
     s.add_argument("--atmosphere", choices=("thesis", "isa"), default="thesis",
                    help="atmosphere: thesis (the thesis' table, 0-200 km) or isa (ISO 2533 "
                         "standard atmosphere) (default %(default)s)")
+    s.add_argument("--temperature-offset", type=float, default=0.0, metavar="K",
+                   help="off-standard day ISA+dT: the atmosphere's temperature + dT at its own "
+                        "pressure, in [-100, 100] K (default %(default)s)")
+    s.add_argument("--mass-factor", type=float, default=1.0, metavar="F",
+                   help="total descending mass x F, rotor inertia unchanged, in [0.1, 10] "
+                        "(default %(default)s)")
 
 
 def design_and_scenario(a, flare_theta_needs_height=True):
@@ -125,7 +133,8 @@ def design_and_scenario(a, flare_theta_needs_height=True):
                   flare_theta_rad=math.radians(flare_theta), inflow=a.inflow,
                   tip_loss=a.tip_loss, induced_power_factor=a.induced_power_factor,
                   ground_effect=a.ground_effect, dynamic_inflow=a.dynamic_inflow,
-                  atmosphere=a.atmosphere).validate()
+                  atmosphere=a.atmosphere, temperature_offset_K=a.temperature_offset,
+                  mass_factor=a.mass_factor).validate()
     return design, sc
 
 

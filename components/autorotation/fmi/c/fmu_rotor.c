@@ -140,37 +140,22 @@ static int dynamic_rates(FmuInstance *fi, double omega, double v_i, double *dome
     return AR_OK;
 }
 
-/* classical RK4 over the two states (omega, v_i), the same substeps as the omega-only scheme */
-static int step_dynamic(FmuInstance *fi, double dt, int n, char *err, size_t n_err) {
-    double w = V(omega), v = V(v_i), kw[4], kv[4];
-    int i;
-    for (i = 0; i < n; ++i) {
-        if (dynamic_rates(fi, w, v, kw, kv, err, n_err) ||
-            dynamic_rates(fi, w + 0.5 * dt * kw[0], v + 0.5 * dt * kv[0], kw + 1, kv + 1, err, n_err) ||
-            dynamic_rates(fi, w + 0.5 * dt * kw[1], v + 0.5 * dt * kv[1], kw + 2, kv + 2, err, n_err) ||
-            dynamic_rates(fi, w + dt * kw[2], v + dt * kv[2], kw + 3, kv + 3, err, n_err))
-            return AR_ENUMERIC;
-        w = w + dt / 6.0 * (kw[0] + 2.0 * kw[1] + 2.0 * kw[2] + kw[3]);
-        v = v + dt / 6.0 * (kv[0] + 2.0 * kv[1] + 2.0 * kv[2] + kv[3]);
-    }
-    if (!isfinite(w) || !isfinite(v)) {
-        snprintf(err, n_err, "the state (omega, v_i) became (%g, %g); try a smaller step", w, v);
-        return AR_ENUMERIC;
-    }
-    V(omega) = w;
-    V(v_i) = v;
-    return AR_OK;
+/* the rates of the step's states: (d omega/dt, d v_i/dt) with the dynamic inflow, else d omega/dt of
+ * the quasi-steady inflow and d v_i/dt = 0 (v_i then an output, not a state) */
+static int rates(FmuInstance *fi, double omega, double v_i, double *dw, double *dv, char *err, size_t n_err) {
+    if (V(dynamic_inflow) != 0) return dynamic_rates(fi, omega, v_i, dw, dv, err, n_err);
+    *dv = 0.;
+    return domega(fi, omega, dw, err, n_err);
 }
 
 static int step(FmuInstance *fi, double t, double h, char *err, size_t n_err) {
-    double t_end = t + h, t_on, y, dt, k1, k2, k3, k4;
+    double t_end = t + h, t_on, w = V(omega), v = V(v_i), dt, kw[4], kv[4];
     int n, i;
     if (check_inputs(fi, err, n_err) != AR_OK) return AR_EINPUT;
     if (V(landed) != 0) return AR_OK; /* parked: omega held */
     if (V(rotor_deployed) != 0 || V(deployed) != 0) t_on = t;
     else if (t_end >= V(t_deploy) - 1e-9 * fmax(1.0, fabs(V(t_deploy)))) t_on = fmax(t, V(t_deploy));
     else return AR_OK;
-    y = V(omega);
     if (t_end > t_on) {
         dt = fmu_rk4_substeps(t_end - t_on, V(dt_internal), &n);
         if (n > FMU_MAX_SUBSTEPS) {
@@ -179,23 +164,25 @@ static int step(FmuInstance *fi, double t, double h, char *err, size_t n_err) {
                      V(dt_internal));
             return AR_EINPUT;
         }
-        if (V(dynamic_inflow) != 0) {
-            if (step_dynamic(fi, dt, n, err, n_err) != AR_OK) return AR_ENUMERIC;
-            V(rotor_deployed) = 1.;
-            return AR_OK;
-        }
-        for (i = 0; i < n; ++i) { /* autorotation.fmi.fmu_support.rk4, same operations */
-            if (domega(fi, y, &k1, err, n_err) || domega(fi, y + 0.5 * dt * k1, &k2, err, n_err) ||
-                domega(fi, y + 0.5 * dt * k2, &k3, err, n_err) || domega(fi, y + dt * k3, &k4, err, n_err))
+        for (i = 0; i < n; ++i) { /* autorotation.fmi.fmu_support.rk4, same operations, over (omega, v_i) */
+            if (rates(fi, w, v, kw, kv, err, n_err) ||
+                rates(fi, w + 0.5 * dt * kw[0], v + 0.5 * dt * kv[0], kw + 1, kv + 1, err, n_err) ||
+                rates(fi, w + 0.5 * dt * kw[1], v + 0.5 * dt * kv[1], kw + 2, kv + 2, err, n_err) ||
+                rates(fi, w + dt * kw[2], v + dt * kv[2], kw + 3, kv + 3, err, n_err))
                 return AR_ENUMERIC;
-            y = y + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            w = w + dt / 6.0 * (kw[0] + 2.0 * kw[1] + 2.0 * kw[2] + kw[3]);
+            v = v + dt / 6.0 * (kv[0] + 2.0 * kv[1] + 2.0 * kv[2] + kv[3]);
         }
-        if (!isfinite(y)) {
-            snprintf(err, n_err, "omega became %g; try a smaller step", y);
+        if (!isfinite(w) || !isfinite(v)) {
+            if (V(dynamic_inflow) != 0)
+                snprintf(err, n_err, "the state (omega, v_i) became (%g, %g); try a smaller step", w, v);
+            else
+                snprintf(err, n_err, "omega became %g; try a smaller step", w);
             return AR_ENUMERIC;
         }
     }
-    V(omega) = y;
+    V(omega) = w;
+    if (V(dynamic_inflow) != 0) V(v_i) = v;
     V(rotor_deployed) = 1.;
     return AR_OK;
 }

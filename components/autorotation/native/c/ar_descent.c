@@ -86,7 +86,7 @@ typedef struct {
 static double rms_norm(const double *x, const double *scale, int n) {
     double s = 0.;
     int i;
-    for (i = 0; i < NY; ++i) s += (x[i] / scale[i]) * (x[i] / scale[i]);
+    for (i = 0; i < n; ++i) s += (x[i] / scale[i]) * (x[i] / scale[i]); /* the active states come first */
     return sqrt(s / n);
 }
 

@@ -65,7 +65,8 @@ FMI_C = PACKAGE / "fmi" / "c"
 DEFAULT_OUT = ROOT / "fmus"
 DEFAULT_PYTHON_OUT = ROOT / "build" / "pythonfmu"
 COMPONENTS = ("atmosphere", "rotor", "body")
-KERNEL_SOURCES = ("ar_constants.h", "ar_generated.c", "ar_generated.h", "ar_model.c", "ar_model.h")
+KERNEL_SOURCES = ("ar_constants.h", "ar_generated.c", "ar_generated.h", "ar_model.c", "ar_model.h",
+                  "ar_sections.c", "ar_sections.h")
 CORE_SOURCES = ("fmu_core.c", "fmu_core.h")
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-fvisibility=hidden", "-Wall"]
 # FMI 2 platform folder, FMI 3 platform tuple, compiler command, extra flags, library suffix

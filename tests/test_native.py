@@ -222,3 +222,54 @@ def test_ros34pw2_tableau_has_order_3_with_any_jacobian():
         (e1, s1), (e2, s2) = run(40, wrong), run(80, wrong)
         assert 2.7 < np.log2(e1 / e2) < 3.3, (wrong, e1, e2)
         assert 2.6 < np.log2(s1 / s2) < 3.4, (wrong, s1, s2)  # local error estimate ~ h^3
+
+
+@pytest.mark.parametrize("inflow", ["paper", "momentum"])
+def test_section_loop_equals_casadis_element_functions(inflow):
+    """The generated section loop (ar_sections.c, vectorised in the fast build) against casadi's
+    per-element functions it is emitted alongside (arx_element / arx_element_loads, the same core
+    expressions): every rotor output to 1e-12 of the size of what cancels (libmvec's atan2 and log
+    are within a few ulp of libm's), over 5 designs x 300 points incl. rest, vortex ring and climb."""
+    from autorotation.native import library
+
+    for design in DESIGNS:
+        pts = operating_points(300)
+        rotor = KERNEL.rotor(*design, inflow=inflow)
+        try:
+            KERNEL.set_reference_sections(True)
+            ref = KERNEL.rotor_performance(rotor, *pts)
+        finally:
+            KERNEL.set_reference_sections(False)
+        loop = KERNEL.rotor_performance(rotor, *pts)
+        numpy_rotor = Rotor(RotorGeometry.create(*design), inflow)
+        sT, sQ = _scale(numpy_rotor, *pts[:5], ref["U_P"])
+        assert np.all(np.isfinite(loop["thrust"]))
+        assert np.max(np.abs(loop["thrust"] - ref["thrust"]) / np.maximum(sT, 1e-300)) < 1e-12
+        assert np.max(np.abs(loop["torque"] - ref["torque"]) / np.maximum(sQ, 1e-300)) < 1e-12
+        np.testing.assert_allclose(loop["v_i"], ref["v_i"], rtol=1e-12, atol=1e-12)
+        # a stalled element is one whose alpha lies past alpha_crit: a few-ulp alpha can only flip
+        # an element sitting on the boundary, none of these points does
+        np.testing.assert_array_equal(loop["stalled_fraction"], ref["stalled_fraction"])
+        if library.build_variant(KERNEL.folder) == "portable":  # libm in both: the same bits
+            for key in ref:
+                np.testing.assert_array_equal(loop[key], ref[key])
+
+
+def test_portable_build_gives_the_reference_bits(tmp_path, monkeypatch):
+    """$AUTOROTATION_BUILD=portable builds the -O2 kernel without vector math; there the section
+    loop gives casadi's per-element functions' results bit for bit."""
+    from autorotation.native import library
+
+    monkeypatch.setenv("AUTOROTATION_BUILD", "portable")
+    folder = library.build(tmp_path / "portable")
+    assert library.build_variant(folder) == "portable"
+    k = library.NativeKernel(folder)
+    pts = operating_points(200)
+    for inflow in ("paper", "momentum"):
+        rotor = k.rotor(*DESIGNS[0], inflow=inflow)
+        loop = k.rotor_performance(rotor, *pts)
+        k.set_reference_sections(True)
+        ref = k.rotor_performance(rotor, *pts)
+        k.set_reference_sections(False)
+        for key in ref:
+            np.testing.assert_array_equal(loop[key], ref[key])

@@ -9,6 +9,8 @@
                         sum of eqs. 10-11, the momentum-inflow root solve, the rotor/atmosphere/body
                         evaluations in the order :class:`~autorotation.simulation.descent.DescentModel`
                         calls them); no formula of the physics
+``ar_sections.c/.h``   the blade-element loop over the sections, vectorisable, emitted from the same
+                        core expressions (:mod:`.sections`)
 ``ar_rk45.h``           the Dormand-Prince 5(4) tableau, dense-output matrix and step-control
                         constants of ``scipy.integrate.RK45`` (for ``ar_descent.c``)
 ``ar_rosenbrock.h``     the ROS34PW2 Rosenbrock-W tableau (transformed variables) for ``ar_descent.c``
@@ -29,6 +31,7 @@ from pathlib import Path
 from ..physics import atmosphere as _atm
 from ..physics import inflow as _inflow
 from ..physics.rotor import THETA_LIMIT_RAD
+from . import sections
 from .expressions import KernelBuilder, atmosphere_data, polar_data
 
 C_DIR = Path(__file__).resolve().parent / "c"
@@ -175,6 +178,7 @@ def write_kernel(directory, polar=None) -> dict:
     (out / "ar_constants.h").write_text(_constants(builder, functions))
     (out / "ar_rk45.h").write_text(_rk45_header())
     (out / "ar_rosenbrock.h").write_text(_rosenbrock_header())
+    sections.write(out, builder.polar)
     for name in GLUE_FILES:
         shutil.copyfile(C_DIR / name, out / name)
     (out / "polar.bin").write_bytes(polar_data(builder.polar).tobytes())

@@ -4,14 +4,20 @@
 (:func:`.codegen.write_kernel`) and compiles it with the C compiler (``$CC``, else ``cc``/``gcc``)
 into ``$AUTOROTATION_CACHE`` (default ``~/.cache/autorotation``), in a folder named by the digest of
 everything it is generated from (:func:`.codegen.source_digest`), so an edit of the physics builds a
-new library and an unchanged core reuses the old one (about 1 s to build, 1 ms to load).  Without a
+new library and an unchanged core reuses the old one (about 1 s to build, 1 ms to load).  The folder
+name also carries a digest of this CPU's feature flags: the fast build (:data:`FAST_CFLAGS`) is
+compiled for this CPU (``-march=native``) and vectorises the section loop (:mod:`.sections`); if the
+compiler refuses it, the portable ``-O2`` build is used (:func:`variants`; its name in the folder's
+``BUILD`` file, :func:`build_variant`).  Without a
 C compiler :class:`NativeUnavailable` is raised with a one-line reason; callers fall back to numpy.
 """
 from __future__ import annotations
 
 import ctypes
 import functools
+import hashlib
 import os
+import platform
 import shutil
 import subprocess
 import sys
@@ -41,12 +47,49 @@ def find_compiler() -> str | None:
 
 LIB_NAME = "libautorotation_native" + (".dll" if sys.platform == "win32" else
                                        ".dylib" if sys.platform == "darwin" else ".so")
-CFLAGS = ["-O2", "-fPIC", "-shared", "-std=c99", "-pthread"]
+CFLAGS = ["-O2", "-fPIC", "-shared", "-std=c99", "-pthread"]  # the portable build (always works)
+# the fast build: -O3 and this CPU's instruction set (-march=native), the section loop vectorised
+# (-fopenmp-simd, AR_VECTORIZE; -fno-trapping-math lets floor vectorise), with glibc's libmvec
+# (AR_LIBMVEC, -lmvec) for its atan2 and log on x86-64 Linux.  None of these changes a result:
+# -ffp-contract=off keeps a * b + c two roundings (no FMA), -fno-math-errno only drops errno;
+# libmvec's atan2 and log differ from libm's by a few ulp (ar_sections.c).
+FAST_CFLAGS = ["-O3", "-march=native", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off",
+               "-fno-semantic-interposition", "-fopenmp-simd", "-DAR_VECTORIZE"]
+LIBMVEC = (["-DAR_LIBMVEC"], ["-lmvec"])
+
+
+def variants() -> list[tuple[str, list[str], list[str]]]:
+    """The builds tried in order, (name, extra compile flags, extra libraries); $AUTOROTATION_BUILD
+    = "portable" keeps to the portable one."""
+    portable = ("portable", [], [])
+    if os.environ.get("AUTOROTATION_BUILD", "").lower() == "portable":
+        return [portable]
+    out = []
+    if sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64"):
+        out.append(("fast-libmvec", FAST_CFLAGS + LIBMVEC[0], LIBMVEC[1]))
+    out.append(("fast", FAST_CFLAGS, []))
+    return out + [portable]
+
+
+def _cpu_key() -> str:
+    """What -march=native compiles for: the machine and its CPU's feature flags (so that a cache
+    shared between machines never hands a library to a CPU that lacks its instructions)."""
+    key = platform.machine() + platform.processor()
+    try:
+        with open("/proc/cpuinfo") as f:
+            key += next((line for line in f if line.startswith(("flags", "Features"))), "")
+    except OSError:
+        pass
+    return hashlib.sha256(key.encode()).hexdigest()[:8]
 
 
 def build(directory: Path | None = None) -> Path:
-    """Write and compile the kernel into ``directory`` (default: the cache); returns its folder."""
-    target = Path(directory) if directory is not None else cache_root() / f"native-{codegen.source_digest()}"
+    """Write and compile the kernel into ``directory`` (default: the cache, keyed by the sources'
+    digest and this CPU); returns its folder.  The first of :func:`variants` that compiles is kept
+    (its name in the folder's BUILD file)."""
+    target = (Path(directory) if directory is not None else
+              cache_root() / f"native-{codegen.source_digest()}-{_cpu_key()}"
+                             f"{'-portable' if variants()[0][0] == 'portable' else ''}")
     if (target / LIB_NAME).is_file():
         return target
     cc = find_compiler()
@@ -57,9 +100,13 @@ def build(directory: Path | None = None) -> Path:
     try:
         codegen.write_kernel(tmp)
         sources = sorted(str(f) for f in tmp.glob("*.c"))
-        cmd = cc.split() + CFLAGS + ["-o", str(tmp / LIB_NAME)] + sources + ["-lm"]
-        proc = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp)
-        if proc.returncode != 0:
+        for name, extra, libs in variants():
+            cmd = cc.split() + CFLAGS[1:] + (extra or CFLAGS[:1]) + ["-o", str(tmp / LIB_NAME)] + sources + libs + ["-lm"]
+            proc = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp)
+            if proc.returncode == 0:
+                (tmp / "BUILD").write_text(f"{name}\n{' '.join(cc.split() + CFLAGS[1:] + (extra or CFLAGS[:1]) + libs)}\n")
+                break
+        else:
             raise NativeUnavailable(f"compiling the native kernel failed ({' '.join(cmd[:2])} ...): "
                                     f"{proc.stderr.strip().splitlines()[-1] if proc.stderr else ''}")
         try:
@@ -71,6 +118,14 @@ def build(directory: Path | None = None) -> Path:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
     return target
+
+
+def build_variant(folder: Path) -> str:
+    """The variant a built kernel folder was compiled as ("fast-libmvec", "fast" or "portable")."""
+    try:
+        return (Path(folder) / "BUILD").read_text().split()[0]
+    except (OSError, IndexError):
+        return "unknown"
 
 
 class ArRotor(ctypes.Structure):
@@ -113,6 +168,7 @@ class NativeKernel:
         lib.ar_api_atmosphere.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int, _P, _P]
         lib.ar_api_take_sweeps.restype = ctypes.c_long
         lib.ar_api_take_sweeps.argtypes = [ctypes.c_void_p]
+        lib.ar_api_set_reference_sections.argtypes = [ctypes.c_void_p, ctypes.c_int]
         lib.ar_api_stage_drag_area.restype = _D
         lib.ar_api_stage_drag_area.argtypes = [ctypes.c_void_p, _D, _D]
         lib.ar_api_body.argtypes = [ctypes.c_void_p, _D, _D, _D, _D, _D, _D, _P, _P]
@@ -165,6 +221,11 @@ class NativeKernel:
         self.lib.ar_api_rotor_dynamic_inflow(self._ctx, ctypes.byref(rotor), flat[0].size,
                                              *(_ptr(a) for a in flat), _ptr(out))
         return tuple(out[:, i].reshape(shape) for i in range(3))
+
+    def set_reference_sections(self, on: bool):
+        """Evaluate the blade elements with casadi's per-element functions (True) or the generated
+        section loop (False, the default); for the tests that compare the two."""
+        self.lib.ar_api_set_reference_sections(self._ctx, int(bool(on)))
 
     def take_sweeps(self) -> int:
         """Blade-element sweeps of this context's work area since the last call (the integration

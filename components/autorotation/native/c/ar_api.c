@@ -130,6 +130,8 @@ int ar_api_descent_batch(ArContext *c, int n, const double *nb, const double *ra
                             n_threads, summary);
 }
 
+void ar_api_set_reference_sections(ArContext *c, int on) { c->work.reference_sections = on != 0; }
+
 long ar_api_take_sweeps(ArContext *c) {
     long n = c->work.n_sweeps;
     c->work.n_sweeps = 0;

@@ -55,6 +55,9 @@ void ar_api_descent_free(ArDescentResult *out);
 int ar_api_descent_batch(ArContext *c, int n, const double *nb, const double *radius, const double *chord,
                          const double *theta, double root_cutout, int n_sections, int inflow,
                          const ArScenario *s, int n_threads, double *summary);
+/* 1: this context's rotor evaluations take casadi's per-element functions, 0 (default): the section
+ * loop of ar_sections.c (ArWork.reference_sections; for the tests) */
+void ar_api_set_reference_sections(ArContext *c, int on);
 /* the blade-element sweeps counted in the context's work area since the last call (benchmarks) */
 long ar_api_take_sweeps(ArContext *c);
 /* sizeof of the structs, so that a caller can check its layouts */

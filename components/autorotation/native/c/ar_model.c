@@ -1,6 +1,7 @@
 /* autorotation native kernel glue: see ar_model.h.  No physics formula is written here. */
 #include "ar_model.h"
 #include "ar_generated.h"
+#include "ar_sections.h"
 
 #include <float.h>
 #include <math.h>
@@ -174,17 +175,26 @@ int ar_rotor_thrust_torque(const ArTables *t, ArWork *wk, const ArRotor *r, doub
     double *out[5];
     int j;
     ++wk->n_sweeps;
-    in[0] = &U_P; in[1] = &omega; in[2] = &theta; in[3] = &rho; in[4] = &mu;
-    in[5] = &r->nb; in[6] = &r->chord; in[7] = &x; in[8] = &r->dx; in[9] = t->polar;
-    for (j = 0; j < r->n_sections; ++j) {
-        /* RotorGeometry.x_m: section mid-points r_root + (j + 1/2) dx */
-        x = r->root_cutout + ((double)j + 0.5) * r->dx;
-        out[0] = dT + j; out[1] = dQ + j;
-        if (stalled) { /* the full element, with its stall lookup */
-            out[2] = &alpha; out[3] = &Re; out[4] = st + j;
-            if (call(arx_element, wk, in, 10, out, 5)) return AR_ENUMERIC;
-        } else if (call(arx_element_loads, wk, in, 10, out, 2)) { /* (dT, dQ) only */
-            return AR_ENUMERIC;
+    if (!wk->reference_sections) { /* the section loop of ar_sections.c (generated, vectorisable) */
+        if (stalled)
+            ar_sections_element(r->n_sections, U_P, omega, theta, rho, mu, r->nb, r->chord, r->root_cutout,
+                                r->dx, t->polar, dT, dQ, st);
+        else
+            ar_sections_loads(r->n_sections, U_P, omega, theta, rho, mu, r->nb, r->chord, r->root_cutout,
+                              r->dx, t->polar, dT, dQ);
+    } else {
+        in[0] = &U_P; in[1] = &omega; in[2] = &theta; in[3] = &rho; in[4] = &mu;
+        in[5] = &r->nb; in[6] = &r->chord; in[7] = &x; in[8] = &r->dx; in[9] = t->polar;
+        for (j = 0; j < r->n_sections; ++j) {
+            /* RotorGeometry.x_m: section mid-points r_root + (j + 1/2) dx */
+            x = r->root_cutout + ((double)j + 0.5) * r->dx;
+            out[0] = dT + j; out[1] = dQ + j;
+            if (stalled) { /* the full element, with its stall lookup */
+                out[2] = &alpha; out[3] = &Re; out[4] = st + j;
+                if (call(arx_element, wk, in, 10, out, 5)) return AR_ENUMERIC;
+            } else if (call(arx_element_loads, wk, in, 10, out, 2)) { /* (dT, dQ) only */
+                return AR_ENUMERIC;
+            }
         }
     }
     /* eqs. 10-11: the sums over the blade elements (xp.sum_sections) */

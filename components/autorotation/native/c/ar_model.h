@@ -43,6 +43,9 @@ typedef struct {
     long long int iw[AR_SZ_IW];
     double *w; /* AR_SZ_W doubles, heap */
     long n_sweeps; /* blade-element sweeps (ar_rotor_thrust_torque calls) through this work area */
+    int reference_sections; /* 1: the sweeps call casadi's per-element functions (arx_element,
+                               arx_element_loads) instead of the vectorisable section loop of
+                               ar_sections.c (the tests compare the two) */
 } ArWork;
 
 int ar_work_init(ArWork *wk);

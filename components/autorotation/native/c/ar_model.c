@@ -281,6 +281,7 @@ typedef struct {
     int general;   /* two_sided(): the curve residual */
     double kg;     /* ground-effect factor */
     double T, Q; /* thrust and torque at the last v_i evaluated */
+    double *stalled; /* non-NULL: the stalled span at the last v_i evaluated too (full elements) */
     int failed;
 } Residual;
 
@@ -289,7 +290,7 @@ typedef struct {
 static double residual(Residual *p, double v_i) {
     double A;
     if (ar_rotor_thrust_torque(p->t, p->wk, p->r, p->V_c - v_i, p->omega, p->theta, p->rho, p->mu,
-                               &p->T, &p->Q, NULL) != AR_OK) {
+                               &p->T, &p->Q, p->stalled) != AR_OK) {
         p->failed = 1;
         return NAN;
     }
@@ -366,14 +367,18 @@ static int secant_from(Residual *p, ArInflowGuess *g, double *root) {
     return 0;
 }
 
-int ar_rotor_inflow(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                    double theta, double rho, double mu, double weight, double height,
-                    ArInflowGuess *guess, double *v_i, double *T, double *Q) {
+/* ar_rotor_inflow; with stalled != NULL the residuals evaluate the full elements, and a warm root
+ * returns the stalled span at the root with T and Q (NAN where they are unknown) */
+static int inflow(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
+                  double theta, double rho, double mu, double weight, double height,
+                  ArInflowGuess *guess, double *v_i, double *T, double *Q, double *stalled) {
     double v_h_w = hover(wk, weight, rho, r->area), lo, hi, r_lo, r_hi, width;
     Residual p;
     int k, status = AR_OK;
     if (T) *T = NAN;
     if (Q) *Q = NAN;
+    if (stalled) *stalled = NAN;
+    p.stalled = stalled;
     p.kg = ground_factor(wk, r, height);
     if (!isfinite(p.kg)) return AR_ENUMERIC;
     if (r->inflow == AR_INFLOW_PAPER) { /* v_h from the weight (eq. 23) */
@@ -424,7 +429,14 @@ int ar_rotor_inflow(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c,
     else *v_i = chandrupatla(&p, lo, r_lo, hi, r_hi, &status);
     if (status != AR_OK || !isfinite(*v_i)) return AR_ENUMERIC;
     if (guess) { guess->v_i = *v_i; guess->n_cold += 1; }
+    if (stalled) *stalled = NAN;
     return AR_OK; /* T, Q unknown here: the last residual need not be at the returned root */
+}
+
+int ar_rotor_inflow(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
+                    double theta, double rho, double mu, double weight, double height,
+                    ArInflowGuess *guess, double *v_i, double *T, double *Q) {
+    return inflow(t, wk, r, V_c, omega, theta, rho, mu, weight, height, guess, v_i, T, Q, NULL);
 }
 
 int ar_rotor_induced(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
@@ -441,14 +453,13 @@ int ar_rotor_loads(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, 
     return ar_rotor_thrust_torque(t, wk, r, V_c - *v_i, omega, theta, rho, mu, T, Q, NULL);
 }
 
-int ar_rotor_performance_at(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
-                            double theta, double rho, double mu, double v_i, ArRotorOut *o) {
-    double stalled;
-    int s;
+/* Rotor.performance's outputs from the loads at the root v_i */
+static int performance(ArWork *wk, const ArRotor *r, double V_c, double omega, double rho, double v_i,
+                       double T, double Q, double stalled, ArRotorOut *o) {
     o->v_i = v_i;
     o->U_P = V_c - v_i;
-    s = ar_rotor_thrust_torque(t, wk, r, o->U_P, omega, theta, rho, mu, &o->thrust, &o->torque, &stalled);
-    if (s != AR_OK) return s;
+    o->thrust = T;
+    o->torque = Q;
     o->stalled_fraction = stalled / (r->radius - r->root_cutout);
     {
         const double *in[8] = {&o->thrust, &o->torque, &o->U_P, &omega, &rho, &r->radius, &r->area, &r->inertia};
@@ -458,12 +469,25 @@ int ar_rotor_performance_at(const ArTables *t, ArWork *wk, const ArRotor *r, dou
     return AR_OK;
 }
 
+int ar_rotor_performance_at(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
+                            double theta, double rho, double mu, double v_i, ArRotorOut *o) {
+    double T, Q, stalled;
+    int s = ar_rotor_thrust_torque(t, wk, r, V_c - v_i, omega, theta, rho, mu, &T, &Q, &stalled);
+    if (s != AR_OK) return s;
+    return performance(wk, r, V_c, omega, rho, v_i, T, Q, stalled, o);
+}
+
 int ar_rotor_performance_from(const ArTables *t, ArWork *wk, const ArRotor *r, double V_c, double omega,
                               double theta, double rho, double mu, double weight, double height,
                               ArInflowGuess *guess, ArRotorOut *o) {
-    double v_i;
-    int s = ar_rotor_inflow(t, wk, r, V_c, omega, theta, rho, mu, weight, height, guess, &v_i, NULL, NULL);
+    double v_i, T, Q, stalled;
+    /* the residuals take the full elements: a warm root's last residual is the evaluation at the
+     * root (the same section loop at the same U_P), no further sweep */
+    int s = inflow(t, wk, r, V_c, omega, theta, rho, mu, weight, height, guess, &v_i, &T, &Q,
+                   r->inflow == AR_INFLOW_PAPER ? NULL : &stalled);
     if (s != AR_OK) return s;
+    if (r->inflow != AR_INFLOW_PAPER && isfinite(T) && isfinite(Q) && isfinite(stalled))
+        return performance(wk, r, V_c, omega, rho, v_i, T, Q, stalled, o);
     return ar_rotor_performance_at(t, wk, r, V_c, omega, theta, rho, mu, v_i, o);
 }
 

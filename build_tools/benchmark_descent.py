@@ -15,8 +15,9 @@ on a shared machine the figures move with it):
   of 1,000 points (target <= 1 us), and dynbem's QuasiStaticBEM (Rust) at the same point;
 * the GA study's search (the notebook's differential evolution, 128 x 26 = 3,328 evaluations through
   simulate_batch; target <= 5 s) and the theta-sweep notebook at full size (papermill; target <= 5 s);
-* the physical floor of one descent: the kernel's time per blade element (measured) x sections x rate
-  evaluations, against the measured descent.
+* the physical floor of one descent: the operations of one blade element (counted from the generated
+  section loop) at this CPU's vector throughput (element_floor) x sections x rate evaluations and
+  table rows, against the measured descent, and the kernel's measured time per element.
 
 Prints a markdown table (the README's performance section).
 """
@@ -303,19 +304,53 @@ def main(argv=None):
     if td is not None:
         print(f"\ndynbem QuasiStaticBEM (Rust, 20 elements, 1 azimuth element) at the same point: "
               f"{td * 1e6:.1f} us per call ({td / t_rotor_c:.1f}x the compiled kernel from Python)")
-    # physical floor: per rate evaluation one BET pass over 20 sections (paper inflow), each element
-    # ~30 flops plus sqrt, atan2, log, two floors and 8 reads from the 2 MB polar: ~120 cycles, i.e.
-    # ~40 ns at 3 GHz; the table needs one more pass per row with the stall lookup (~45 ns)
+    # physical floor: per rate evaluation one BET pass over 20 sections (paper inflow); per row of
+    # the table one more with the stall lookup (element_floor)
     n_rhs, n_rows = r_notable["n_rhs"], len(r_table["table"]["t"])
-    floor_int, floor_tab = n_rhs * 20 * 40e-9, n_rows * 20 * 45e-9
-    print(f"\nphysical floor, paper inflow, method {native.DEFAULT_METHOD!r} (~40 ns per element estimated; "
-          f"{t_el * 1e9:.0f} ns CPU measured in a 10,000-point call): integration {n_rhs} rate evaluations "
+    per_el, how = element_floor()
+    floor_int, floor_tab = n_rhs * 20 * per_el, n_rows * 20 * per_el
+    print(f"\nphysical floor, paper inflow, method {native.DEFAULT_METHOD!r}: {how}; "
+          f"{t_el * 1e9:.0f} ns CPU measured per element in a 10,000-point call (with each point's "
+          f"inflow, hover and derived outputs); integration {n_rhs} rate evaluations "
           f"({r_notable['n_steps']} steps, {r_notable['n_steps_stiff']} of them ROS34PW2) x 20 elements = "
           f"{floor_int * 1e3:.2f} ms (measured without the table: {cpu_notable * 1e3:.2f} ms CPU, "
           f"{t_notable * 1e3:.2f} ms wall), table {n_rows:,} rows x 20 elements = {floor_tab * 1e3:.2f} ms; "
-          f"one descent with its table {(floor_int + floor_tab) * 1e3:.1f} ms of CPU, measured "
+          f"one descent with its table {(floor_int + floor_tab) * 1e3:.2f} ms of CPU, measured "
           f"{CPU_descent * 1e3:.1f} ms CPU ({CPU_descent / (floor_int + floor_tab):.1f}x)")
 
+
+def element_floor():
+    """Estimated floor of one blade element (s) on this CPU: the operations of the generated section
+    loop (counted from its casadi blocks, autorotation.native.sections) at the vector units'
+    throughput.  Model: the build's SIMD width (8 doubles with AVX-512, 4 with AVX2, else 1), two
+    vector FP ports, one op per port and cycle, atan2 ~ 40 and log ~ 30 vector ops (libmvec), a
+    sqrt/div ~ 4 port-cycles, a table read (gather) one lane per cycle on each of two load ports;
+    the clock from /proc/cpuinfo.  Latency, the short loop (20 sections = 2.5 vectors of 8) and
+    everything outside the elements are left out: a floor, not a prediction."""
+    import casadi as ca
+    from autorotation.native import library, sections
+
+    b = sections.SectionLoopBuilder()
+    names = {getattr(ca, n): n for n in dir(ca) if n.startswith("OP_")}
+    ops = {}
+    for f in (b.kinematics(), b.cell(), b.bilinear(), b.loads(), b.stall()):
+        for i in range(f.n_instructions()):
+            op = names[f.instruction_id(i)]
+            if op not in ("OP_INPUT", "OP_OUTPUT", "OP_CONST"):
+                ops[op] = ops.get(op, 0) + 1
+    reads = 2 * len(b.corner_offsets()[0]) + 2  # 8 polar corners, 2 stall angles
+    weight = {"OP_ATAN2": 40, "OP_LOG": 30, "OP_SQRT": 4, "OP_DIV": 4}
+    port_ops = sum(n * weight.get(op, 1) for op, n in ops.items())
+    flags = open("/proc/cpuinfo").read() if os.path.exists("/proc/cpuinfo") else ""
+    fast = library.build_variant(native.kernel().folder).startswith("fast")
+    lanes = 8 if fast and "avx512f" in flags else 4 if fast and "avx2" in flags else 1
+    mhz = next((float(line.split(":")[1]) for line in flags.splitlines() if line.startswith("cpu MHz")), 2600.0)
+    cycles = port_ops / (2 * lanes) + reads / 2
+    how = (f"{sum(ops.values())} operations per element ({ops.get('OP_ATAN2', 0)} atan2, {ops.get('OP_LOG', 0)} "
+           f"log, {ops.get('OP_SQRT', 0)} sqrt, {ops.get('OP_DIV', 0)} div) + {reads} table reads = "
+           f"{port_ops} port operations on {lanes} lanes x 2 ports + {reads} reads on 2 load ports = "
+           f"{cycles:.1f} cycles = {cycles / mhz * 1e3:.1f} ns at {mhz:.0f} MHz per element")
+    return cycles / (mhz * 1e6), how
 
 if __name__ == "__main__":
     main()

@@ -6,8 +6,8 @@ Both paths integrate the same rates; at rtol 1e-12 (compiled, default method "au
 a_v peak, at the sharp exit from the stall, is the most sensitive figure: LSODA's moves by 1e-6
 between rtol 1e-10 and 1e-11), so the summaries must agree to 1e-6 relative: touchdown speed, time
 and omega, deploy state, CdR, and the peaks.  The peaks are maxima of the sampled table, and the
-sample grid of the deployed segment is linspace(t_deploy, t_end): touchdown times that differ by
-1e-8 relative shift the samples by ~1e-6 s, which on a sharp peak moves a sampled maximum by
+sample grid of a segment is t0 + i dt, then its end (output_times): flare and touchdown times that
+differ by 1e-8 relative shift the samples by ~1e-6 s, which on a sharp peak moves a sampled maximum by
 ~1e-6; so each peak is compared as the vertex of the parabola through its three samples (the
 continuous maximum, insensitive to where the samples fall).
 
@@ -178,6 +178,50 @@ def test_table_rows_are_the_numpy_outputs_at_the_same_states():
     for k in tb:
         scale = max(float(np.max(np.abs(ref[k]))), 1e-300)
         np.testing.assert_allclose(tb[k], ref[k], rtol=1e-9, atol=1e-9 * scale, err_msg=k)
+
+
+@pytest.mark.parametrize("inflow", ["paper", "momentum"])
+def test_table_grid_and_rows_evaluated_alongside_the_integration(inflow, monkeypatch):
+    """The compiled table's times are output_times of each of its segments (free fall, deployed,
+    flare), the very floats the numpy path builds; and the rows evaluated by the worker thread
+    alongside the integration (2 threads) are those this thread evaluates after it (1 thread): the
+    same bits with the paper inflow, to 1e-9 with the momentum root (whose warm starts differ where
+    the rows are split between the threads; termination 1e-12 m/s)."""
+    from autorotation.simulation.descent import output_times
+
+    d, sc = Design(), Scenario(inflow=inflow, flare_height_m=20.0).validate()
+    tables = {}
+    for threads in ("1", "2"):
+        monkeypatch.setenv("AUTOROTATION_THREADS", threads)
+        r = native.run(d, sc, 1e-5, 0.05)
+        tables[threads] = r["table"]
+    tb = tables["2"]
+    t_dep = float(tb["t"][np.argmax(tb["deployed"] > 0)])
+    t_flare, t_end = r["flare_time"], float(tb["t"][-1])
+    assert t_flare is not None and t_dep < t_flare < t_end
+    want = np.concatenate([output_times(0.0, t_dep, 0.05), output_times(t_dep, t_flare, 0.05),
+                           output_times(t_flare, t_end, 0.05)])
+    np.testing.assert_array_equal(tb["t"], want)
+    assert np.all(np.diff(want) <= 0.05 + 1e-12) and np.all(np.diff(want) >= 0)
+    for k in tb:
+        if inflow == "paper":
+            np.testing.assert_array_equal(tables["1"][k], tb[k], err_msg=k)
+        else:
+            scale = max(float(np.max(np.abs(tb[k]))), 1e-300)
+            np.testing.assert_allclose(tables["1"][k], tb[k], rtol=1e-9, atol=1e-9 * scale, err_msg=k)
+
+
+def test_output_times_are_a_uniform_grid_from_the_segment_start():
+    """output_times(t0, t1, dt): t0, t0 + dt, ... below t1, then t1; ceil((t1 - t0)/dt) + 1 rows
+    (two for a segment shorter than dt, t1 once when it falls on the grid)."""
+    from autorotation.simulation.descent import output_times
+
+    for t0, t1, dt in ((3.09, 226.531, 0.05), (0.0, 1.0, 0.25), (2.0, 2.01, 0.05), (0.1, 0.7, 0.1)):
+        ts = output_times(t0, t1, dt)
+        assert ts[0] == t0 and ts[-1] == t1 and np.all(np.diff(ts) > 0)
+        np.testing.assert_allclose(np.diff(ts[:-1]), dt, rtol=1e-9)
+        assert 0 < ts[-1] - ts[-2] <= dt * (1 + 1e-12)
+        assert len(ts) == int(np.ceil((t1 - t0) / dt - 1e-9)) + 1
 
 
 def test_default_is_native_and_numpy_is_the_reference():

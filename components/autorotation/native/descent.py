@@ -30,7 +30,10 @@ scenario, 1,345 against 1,204 with the momentum inflow (whose glide is less stif
 rtol 1e-12 it never leaves RK45.
 
 The table's rows (one rotor evaluation each, the larger part of a descent's cost at the default
-output_dt) are independent and are evaluated on ``default_threads()`` threads.
+output_dt) lie on a uniform grid from each segment's start (``simulate_descent.output_times``), so
+each is known once the integration has passed it: with ``default_threads()`` >= 2 a worker thread
+evaluates them alongside the integration, and the rows left at the touchdown are shared between it
+and the calling thread.
 
 :func:`available` says whether the compiled path can be used here: without a C compiler (or if the
 build fails) it warns **once** with the reason and returns False, and the callers in

@@ -362,8 +362,7 @@ def simulate_descent(design: Design = Design(), scenario: Scenario = Scenario(),
     # output table: dense output sampled on a uniform grid, plus every segment's end points
     cols = {k: [] for k in ("t", "h", "v", "omega", "theta", "deployed", "v_i")}
     for sol, t0, t1, th, dep in segments:
-        n = max(int(math.ceil((t1 - t0) / output_dt)), 1)
-        ts = np.linspace(t0, t1, n + 1)
+        ts = output_times(t0, t1, output_dt)
         ys = sol.sol(ts)
         ys[:, 0], ys[:, -1] = sol.y[:, 0], sol.y[:, -1]
         if theta_schedule is not None and dep:
@@ -383,6 +382,19 @@ def simulate_descent(design: Design = Design(), scenario: Scenario = Scenario(),
     summary["n_rhs_evaluations"] = int(sum(s[0].nfev for s in segments))
     summary["inertia_kg_m2"] = float(model.rotor.inertia)
     return DescentResult(table=table, summary=summary, design=design, scenario=sc)
+
+
+def output_times(t0: float, t1: float, output_dt: float) -> np.ndarray:
+    """The table's times in a segment [t0, t1] (s): t0 + i output_dt for i = 0, 1, 2, ... while below
+    t1 (i = 0 always), then t1.  A uniform grid from the segment's start, so every row but the last is
+    known once the integration has passed it (the compiled path evaluates the rows alongside the
+    integration, ar_descent.c; it builds the same times, operation for operation)."""
+    m = max(int(math.ceil((t1 - t0) / output_dt)), 1)  # the last index below t1: m or a neighbour
+    while m >= 1 and not (t0 + m * output_dt < t1):
+        m -= 1
+    while t0 + (m + 1) * output_dt < t1:
+        m += 1
+    return np.append(t0 + np.arange(m + 1, dtype=float) * output_dt, t1)
 
 
 def _no_dynamic_inflow(scenario, where):

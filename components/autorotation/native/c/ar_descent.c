@@ -5,6 +5,7 @@
 #include "ar_rosenbrock.h"
 
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -378,24 +379,20 @@ static double brentq_height(const Step *st, double level, double xa, double xb, 
 }
 
 /* ---------------------------------------------------------------------------- segments, table */
-typedef struct { double t0, t1, y0[NY], y1[NY], theta; int deployed; long k0, k1; } Segment;
+typedef struct {
+    double t0, t1, y0[NY], y1[NY], theta;
+    int deployed, touchdown;       /* touchdown: the segment ended on the ground */
+    long k0, k1;                   /* its steps in the store */
+} Segment;
 
+struct Table;
 typedef struct {
     Step *steps;
     long n, cap;
+    struct Table *table;           /* the table evaluated alongside (push_step tells it), or NULL */
 } Steps;
 
-static int push_step(Steps *s, const Step *st) {
-    if (s->n == s->cap) {
-        long cap = s->cap ? 2 * s->cap : 1024;
-        Step *p = (Step *)realloc(s->steps, (size_t)cap * sizeof(Step));
-        if (!p) return 0;
-        s->steps = p;
-        s->cap = cap;
-    }
-    s->steps[s->n++] = *st;
-    return 1;
-}
+static int push_step(Steps *s, const Step *st, double t_done);
 
 static void fail(ArDescentResult *out, int status, const char *msg, double t) {
     out->status = status;
@@ -476,10 +473,10 @@ static int segment(Model *m, Solver *S, double t_bound, double flare_level, Step
             te = t_td <= t_fl ? t_td : t_fl;
             dense(&S->last, te, S->y);
             S->t = te;
-            if (store && !push_step(store, &S->last)) { fail(out, AR_ENUMERIC, "out of memory at t = %.3f s", te); return -1; }
+            if (store && !push_step(store, &S->last, S->t)) { fail(out, AR_ENUMERIC, "out of memory at t = %.3f s", te); return -1; }
             return t_td <= t_fl ? 1 : 2;
         }
-        if (store && !push_step(store, &S->last)) { fail(out, AR_ENUMERIC, "out of memory at t = %.3f s", S->t); return -1; }
+        if (store && !push_step(store, &S->last, S->t)) { fail(out, AR_ENUMERIC, "out of memory at t = %.3f s", S->t); return -1; }
         g_td = gn_td;
         g_fl = gn_fl;
     }
@@ -511,101 +508,276 @@ static int output_row(Model *m, double t, const double *y, double theta, int dep
     return AR_OK;
 }
 
-/* rows [first, last) of the table, whose (t, h, v, omega, theta, deployed) are already in place */
-typedef struct {
-    const Model *proto;
-    double *table;
-    long first, last;
-    int status;
-} RowJob;
+/* ------------------------------------------------------------------------------ the table */
+/* simulate_descent's table: per segment the rows t0 + i dt, i = 0, 1, 2, ... while t0 + i dt < t1
+ * (i = 0 always: the segment's exact start state), then t1 (its exact end state, h = 0 at a
+ * touchdown); the states between from the dense output of the step that holds t.  Every row but the
+ * end one is known as soon as the integration has passed it, so with s->table_threads >= 2 a worker
+ * thread evaluates the rows (DescentModel.outputs, one rotor evaluation each) alongside the
+ * integration, and once the touchdown is found the rows left are shared between it and this thread.
+ * The momentum root of a row is warm-started from v_i extrapolated over the rows before it. */
+typedef struct Table {
+    Model proto;                 /* the model; each thread its own work area and inflow guess */
+    Segment *seg;                /* seg[q] for q < n_open: t0, y0, theta, deployed, k0; for q < n_closed
+                                    also t1, y1, k1, touchdown */
+    int n_open, n_closed;
+    Steps *store;                /* steps [0, k_done) are final; the integration has reached t_done */
+    long k_done;
+    double t_done, dt;
+    int finished;                /* 0 integrating, 1 done, -1 failed or abandoned */
+    long limit;                  /* the worker evaluates the rows before this one */
+    long next;                   /* the worker's next row */
+    int busy;                    /* 1 while the worker evaluates row `next` */
+    double *rows;                /* the worker's rows [0, next), AR_DESCENT_N_COLS each */
+    long cap;
+    int status, worker;          /* the worker's AR_OK / AR_ENUMERIC; 1 if it runs */
+#ifdef AR_THREADS
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    pthread_t thread;
+#endif
+} Table;
 
-static void *row_worker(void *arg) {
-    RowJob *job = (RowJob *)arg;
-    Model m = *job->proto;
+static void lock(Table *tb) {
+#ifdef AR_THREADS
+    if (tb->worker) pthread_mutex_lock(&tb->mu);
+#else
+    (void)tb;
+#endif
+}
+
+static void unlock(Table *tb, int signal) {
+#ifdef AR_THREADS
+    if (tb->worker) {
+        if (signal) pthread_cond_broadcast(&tb->cv);
+        pthread_mutex_unlock(&tb->mu);
+    }
+#else
+    (void)tb; (void)signal;
+#endif
+}
+
+static int push_step(Steps *s, const Step *st, double t_done) {
+    Table *tb = s->table;
+    if (tb) lock(tb);
+    if (s->n == s->cap) {
+        long cap = s->cap ? 2 * s->cap : 1024;
+        Step *p = (Step *)realloc(s->steps, (size_t)cap * sizeof(Step));
+        if (!p) { if (tb) unlock(tb, 0); return 0; }
+        s->steps = p;
+        s->cap = cap;
+    }
+    s->steps[s->n++] = *st;
+    if (tb) { tb->k_done = s->n; tb->t_done = t_done; unlock(tb, 1); }
+    return 1;
+}
+
+/* a segment starts (its t0, y0, theta, deployed, k0 in place) or ends (t1, y1, k1, touchdown) */
+static void table_segment(Table *tb, int closing) {
+    if (!tb) return;
+    lock(tb);
+    if (closing) ++tb->n_closed; else ++tb->n_open;
+    unlock(tb, 1);
+}
+
+/* a row's place: segment q, grid index i, or the segment's end row */
+typedef struct { int q; long i; int end; long k; } RowPos;
+
+/* rows of segment sg at step dt (after its end) */
+static long segment_rows(const Segment *sg, double dt) {
+    double nn = ceil((sg->t1 - sg->t0) / dt);
+    long m = nn > 1. ? (long)nn : 1; /* the last grid index < t1: m or a neighbour (rounding) */
+    while (m >= 1 && !(sg->t0 + (double)m * dt < sg->t1)) --m;
+    while (sg->t0 + (double)(m + 1) * dt < sg->t1) ++m;
+    return m + 2; /* i = 0..m and the end row */
+}
+
+/* Is the row at p known yet?  1: yes, its time and state in t, y (p moves to the end row where the
+ * grid passes t1); 0: not yet; -1: no row there (after the last segment) or the integration failed.
+ * The caller holds the lock (or the integration is over). */
+static int row_state(Table *tb, RowPos *p, double *t, double *y) {
+    const Segment *sg;
+    const Steps *st = tb->store;
+    int closed;
+    long k_hi;
+    if (tb->finished < 0) return -1;
+    if (p->q >= tb->n_open) return tb->finished ? -1 : 0;
+    sg = tb->seg + p->q;
+    closed = p->q < tb->n_closed;
+    if (!p->end && p->i > 0) {
+        *t = sg->t0 + (double)p->i * tb->dt;
+        if (closed && !(*t < sg->t1)) p->end = 1;
+        else if (!closed && !(*t < tb->t_done)) return 0;
+    }
+    if (p->end) {
+        if (!closed) return 0;
+        *t = sg->t1;
+        memcpy(y, sg->y1, NY * sizeof(double));
+        if (sg->touchdown) y[0] = 0.;
+        return 1;
+    }
+    if (p->i == 0) { *t = sg->t0; memcpy(y, sg->y0, NY * sizeof(double)); return 1; }
+    k_hi = closed ? sg->k1 : tb->k_done;
+    if (p->k < sg->k0) p->k = sg->k0;
+    while (p->k + 1 < k_hi && st->steps[p->k].t_old + st->steps[p->k].h < *t) ++p->k;
+    dense(st->steps + p->k, *t, y);
+    return 1;
+}
+
+static void row_advance(RowPos *p) {
+    if (p->end) { ++p->q; p->i = 0; p->end = 0; }
+    else ++p->i;
+}
+
+/* the row at (t, y) of segment q into row (prev: the rows before it in the same buffer, n_prev of
+ * them, for the momentum root's guess: v_i extrapolated quadratically over the last three) */
+static int table_row(Model *m, const Table *tb, int q, double t, const double *y, double *row, long n_prev) {
+    const Segment *sg = tb->seg + q;
+    double yy[NY];
+    memcpy(yy, y, sizeof yy);
+    row[0] = t; row[14] = sg->theta; row[19] = sg->deployed ? 1. : 0.;
+    if (n_prev >= 3) { /* else the previous row's root (the guess as the last evaluation left it) */
+        const double *p1 = row - AR_DESCENT_N_COLS, *p2 = p1 - AR_DESCENT_N_COLS, *p3 = p2 - AR_DESCENT_N_COLS;
+        double t1 = p1[0], t2 = p2[0], t3 = p3[0];
+        if (p1[19] > 0. && p2[19] > 0. && p3[19] > 0. && p1[14] == row[14] && p2[14] == row[14]
+            && p3[14] == row[14] && t3 < t2 && t2 < t1 && t1 < t) /* Lagrange, quadratic */
+            m->guess.v_i = p1[9] * (t - t2) * (t - t3) / ((t1 - t2) * (t1 - t3))
+                         + p2[9] * (t - t1) * (t - t3) / ((t2 - t1) * (t2 - t3))
+                         + p3[9] * (t - t1) * (t - t2) / ((t3 - t1) * (t3 - t2));
+    }
+    return output_row(m, t, yy, sg->theta, sg->deployed, row);
+}
+
+#ifdef AR_THREADS
+static void *table_worker(void *arg) {
+    Table *tb = (Table *)arg;
+    Model m = tb->proto;
     ArWork wk;
-    long r;
-    double y[NY];
-    job->status = AR_OK;
-    if (ar_work_init(&wk) != AR_OK) { job->status = AR_ENUMERIC; return NULL; }
+    RowPos p = {0, 0, 0, 0};
+    double t = 0., y[NY];
+    tb->status = AR_OK;
+    if (ar_work_init(&wk) != AR_OK) { tb->status = AR_ENUMERIC; return NULL; }
     m.wk = &wk;
     m.guess.v_i = NAN; m.guess.slope = 0.; m.guess.n_warm = m.guess.n_cold = 0;
-    for (r = job->first; r < job->last; ++r) {
-        double *row = job->table + AR_DESCENT_N_COLS * r;
-        y[0] = row[1]; y[1] = row[2]; y[2] = row[5]; y[3] = row[9]; /* v_i: the state's column */
-        if (r >= job->first + 3) { /* the momentum root's guess: v_i extrapolated from the last three rows */
-            const double *p1 = row - AR_DESCENT_N_COLS, *p2 = p1 - AR_DESCENT_N_COLS, *p3 = p2 - AR_DESCENT_N_COLS;
-            double t = row[0], t1 = p1[0], t2 = p2[0], t3 = p3[0];
-            if (p1[19] > 0. && p2[19] > 0. && p3[19] > 0. && p1[14] == row[14] && p2[14] == row[14]
-                && p3[14] == row[14] && t3 < t2 && t2 < t1 && t1 < t) /* Lagrange, quadratic */
-                m.guess.v_i = p1[9] * (t - t2) * (t - t3) / ((t1 - t2) * (t1 - t3))
-                            + p2[9] * (t - t1) * (t - t3) / ((t2 - t1) * (t2 - t3))
-                            + p3[9] * (t - t1) * (t - t2) / ((t3 - t1) * (t3 - t2));
+    pthread_mutex_lock(&tb->mu);
+    for (;;) {
+        int ready;
+        if (tb->next >= tb->limit) break;
+        ready = row_state(tb, &p, &t, y);
+        if (ready < 0) break;
+        if (ready == 0) { pthread_cond_wait(&tb->cv, &tb->mu); continue; }
+        if (tb->next == tb->cap) { /* only this thread touches rows until it is joined */
+            long cap = tb->cap ? 2 * tb->cap : 4096;
+            double *q = (double *)realloc(tb->rows, (size_t)cap * AR_DESCENT_N_COLS * sizeof(double));
+            if (!q) { tb->status = AR_ENUMERIC; break; }
+            tb->rows = q;
+            tb->cap = cap;
         }
-        if (output_row(&m, row[0], y, row[14], row[19] > 0., row) != AR_OK) { job->status = AR_ENUMERIC; break; }
+        tb->busy = 1;
+        pthread_mutex_unlock(&tb->mu);
+        {
+            double *row = tb->rows + (size_t)AR_DESCENT_N_COLS * tb->next;
+            long n_prev = tb->next; /* rows of this buffer before it */
+            if (table_row(&m, tb, p.q, t, y, row, n_prev) != AR_OK) {
+                pthread_mutex_lock(&tb->mu);
+                tb->status = AR_ENUMERIC;
+                tb->busy = 0;
+                break;
+            }
+        }
+        pthread_mutex_lock(&tb->mu);
+        ++tb->next;
+        tb->busy = 0;
+        row_advance(&p);
     }
+    pthread_mutex_unlock(&tb->mu);
     ar_work_free(&wk);
     return NULL;
 }
+#endif
 
-/* simulate_descent's table: each segment's dense output on linspace(t0, t1, n + 1), n = ceil((t1 -
- * t0)/dt) >= 1, its exact end states at both ends, h = 0 at a touchdown; the rows' outputs are
- * independent and are evaluated on s->table_threads threads (each its own work area), the momentum
- * root of a row warm-started from v_i extrapolated over the rows before it */
-static int make_table(Model *m, const Segment *seg, int n_seg, const Steps *st, double dt, int landed,
-                      ArDescentResult *out) {
-    long rows = 0, k, i, r = 0;
-    int q, n_jobs = m->s->table_threads > 1 ? m->s->table_threads : 1, j;
-    RowJob jobs[8];
-    for (q = 0; q < n_seg; ++q) {
-        double n = ceil((seg[q].t1 - seg[q].t0) / dt);
-        rows += (long)(n > 1. ? n : 1.) + 1;
-    }
-    out->table = (double *)malloc((size_t)rows * AR_DESCENT_N_COLS * sizeof(double));
-    if (!out->table) return AR_ENUMERIC;
-    for (q = 0; q < n_seg; ++q) { /* the states on the sample grid */
-        const Segment *sg = seg + q;
-        double nn = ceil((sg->t1 - sg->t0) / dt), step;
-        long n = (long)(nn > 1. ? nn : 1.);
-        step = (sg->t1 - sg->t0) / (double)n;
-        k = sg->k0;
-        for (i = 0; i <= n; ++i) {
-            double t = i == n ? sg->t1 : (double)i * step + sg->t0, y[NY], *row = out->table + AR_DESCENT_N_COLS * r;
-            if (i == 0) memcpy(y, sg->y0, sizeof y);
-            else if (i == n) memcpy(y, sg->y1, sizeof y);
-            else {
-                while (k + 1 < sg->k1 && st->steps[k].t_old + st->steps[k].h < t) ++k;
-                dense(st->steps + k, t, y);
+/* set up the table (and start its worker when s->table_threads >= 2) before the integration */
+static void table_start(Table *tb, const Model *m, Segment *seg, Steps *store, double dt) {
+    memset(tb, 0, sizeof *tb);
+    tb->proto = *m;
+    tb->seg = seg;
+    tb->store = store;
+    tb->dt = dt;
+    tb->limit = LONG_MAX;
+    store->table = tb;
+#ifdef AR_THREADS
+    if (m->s->table_threads >= 2 && pthread_mutex_init(&tb->mu, NULL) == 0) {
+        if (pthread_cond_init(&tb->cv, NULL) == 0) {
+            tb->worker = 1;
+            if (pthread_create(&tb->thread, NULL, table_worker, tb) != 0) {
+                tb->worker = 0;
+                pthread_cond_destroy(&tb->cv);
             }
-            if (landed && q == n_seg - 1 && i == n) y[0] = 0.;
-            row[0] = t; row[1] = y[0]; row[2] = y[1]; row[5] = y[2]; row[9] = y[3]; row[14] = sg->theta;
-            row[19] = sg->deployed ? 1. : 0.;
-            ++r;
         }
+        if (!tb->worker) pthread_mutex_destroy(&tb->mu);
     }
-    out->n_rows = (int)r;
-    if (n_jobs > 8) n_jobs = 8;
-    if (n_jobs > rows) n_jobs = 1;
-    for (j = 0; j < n_jobs; ++j) {
-        jobs[j].proto = m; jobs[j].table = out->table;
-        jobs[j].first = rows * j / n_jobs; jobs[j].last = rows * (j + 1) / n_jobs;
+#endif
+    if (!tb->worker) tb->limit = 0; /* this thread evaluates every row at the end */
+}
+
+/* after the integration: ok = 0 abandons the table; else the rows the worker has not taken are
+ * shared with it, and the table is assembled in out */
+static int table_finish(Table *tb, int n_seg, int ok, ArDescentResult *out) {
+    long total = 0, first, r;
+    int q, status = AR_OK;
+    RowPos p = {0, 0, 0, 0};
+    Model m = tb->proto;
+    lock(tb);
+    tb->finished = ok ? 1 : -1;
+    if (ok) {
+        for (q = 0; q < n_seg; ++q) total += segment_rows(tb->seg + q, tb->dt);
+        /* the worker takes the rows up to the middle of what is left, this thread the rest */
+        long taken = tb->next + tb->busy;
+        if (tb->worker && tb->limit > taken) tb->limit = taken + (total - taken) / 2;
+    }
+    first = tb->worker ? tb->limit : 0;
+    unlock(tb, 1);
+    if (ok) {
+        out->table = (double *)malloc((size_t)(total > 0 ? total : 1) * AR_DESCENT_N_COLS * sizeof(double));
+        if (!out->table) status = AR_ENUMERIC;
+    }
+    if (ok && status == AR_OK) { /* rows [first, total) here, after the worker's */
+        ArWork wk;
+        double t = 0., y[NY];
+        long skip = first;
+        if (ar_work_init(&wk) != AR_OK) status = AR_ENUMERIC;
+        m.wk = &wk;
+        m.guess.v_i = NAN; m.guess.slope = 0.; m.guess.n_warm = m.guess.n_cold = 0;
+        for (q = 0; q < n_seg && skip > 0; ++q) { /* to the place of row `first` */
+            long n = segment_rows(tb->seg + q, tb->dt);
+            if (skip >= n) { skip -= n; p.q = q + 1; }
+            else { p.q = q; p.i = skip < n - 1 ? skip : 0; p.end = skip == n - 1; skip = 0; }
+        }
+        for (r = first; status == AR_OK && r < total; ++r) {
+            double *row = out->table + (size_t)AR_DESCENT_N_COLS * r;
+            if (row_state(tb, &p, &t, y) != 1 || table_row(&m, tb, p.q, t, y, row, r - first) != AR_OK)
+                status = AR_ENUMERIC;
+            row_advance(&p);
+        }
+        if (wk.w) ar_work_free(&wk);
     }
 #ifdef AR_THREADS
-    {
-        pthread_t th[8];
-        int started[8] = {0};
-        for (j = 1; j < n_jobs; ++j) started[j] = pthread_create(th + j, NULL, row_worker, jobs + j) == 0;
-        row_worker(jobs);
-        for (j = 1; j < n_jobs; ++j) {
-            if (started[j]) pthread_join(th[j], NULL);
-            else row_worker(jobs + j);
+    if (tb->worker) {
+        pthread_join(tb->thread, NULL);
+        pthread_cond_destroy(&tb->cv);
+        pthread_mutex_destroy(&tb->mu);
+        if (ok && status == AR_OK) {
+            if (tb->status != AR_OK || tb->next != first) status = AR_ENUMERIC;
+            else if (first > 0) memcpy(out->table, tb->rows, (size_t)first * AR_DESCENT_N_COLS * sizeof(double));
         }
     }
-#else
-    for (j = 0; j < n_jobs; ++j) row_worker(jobs + j);
 #endif
-    for (j = 0; j < n_jobs; ++j)
-        if (jobs[j].status != AR_OK) { fail(out, AR_ENUMERIC, "the outputs failed (%g)", 0.); return AR_ENUMERIC; }
-    return AR_OK;
+    free(tb->rows);
+    tb->rows = NULL;
+    tb->store->table = NULL;
+    if (ok && status == AR_OK) out->n_rows = (int)total;
+    else if (ok) fail(out, AR_ENUMERIC, "the outputs failed (%g)", 0.);
+    return ok ? status : AR_OK;
 }
 
 int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta, const ArScenario *s,
@@ -613,9 +785,10 @@ int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta
     Model m;
     ArRotor rotor = *r;
     Solver S;
-    Steps store = {NULL, 0, 0};
+    Steps store = {NULL, 0, 0, NULL};
     Segment seg[3];
-    int n_seg = 0, code, want_table = s->output_dt > 0., flare_pending;
+    Table tb;
+    int n_seg = 0, code, want_table = s->output_dt > 0., flare_pending, table_open = 0;
     double t_end;
     memset(out, 0, sizeof *out);
     memset(&m, 0, sizeof m);
@@ -636,6 +809,7 @@ int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta
         return out->status;
     }
     S.method = s->method;
+    if (want_table) { table_start(&tb, &m, seg, &store, s->output_dt); table_open = 1; }
     S.t = 0.;
     S.y[0] = s->h0; S.y[1] = s->v0; S.y[2] = 0.; S.y[3] = 0.;
     m.ny = s->dynamic_inflow ? 4 : 3;
@@ -646,10 +820,12 @@ int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta
         m.theta = theta;
         seg[0].t0 = 0.; memcpy(seg[0].y0, S.y, sizeof S.y); seg[0].theta = theta; seg[0].deployed = 0;
         seg[0].k0 = 0;
+        if (table_open) table_segment(&tb, 0);
         code = segment(&m, &S, s->t_deploy, NAN, want_table ? &store : NULL, out, 0);
         if (code < 0) goto done;
-        seg[0].t1 = S.t; memcpy(seg[0].y1, S.y, sizeof S.y); seg[0].k1 = store.n;
+        seg[0].t1 = S.t; memcpy(seg[0].y1, S.y, sizeof S.y); seg[0].k1 = store.n; seg[0].touchdown = code == 1;
         n_seg = 1;
+        if (table_open) table_segment(&tb, 1);
         out->landed = code == 1;
         out->deploy_time = S.t; out->deploy_height = S.y[0]; out->deploy_speed = S.y[1];
     }
@@ -664,11 +840,13 @@ int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta
         if (n_seg >= 3) { fail(out, AR_ENUMERIC, "too many segments at t = %.3f s", S.t); goto done; }
         if (!isfinite(level)) flare_pending = 0;
         sg->t0 = S.t; memcpy(sg->y0, S.y, sizeof S.y); sg->theta = m.theta; sg->deployed = 1; sg->k0 = store.n;
+        if (table_open) table_segment(&tb, 0);
         m.guess.v_i = NAN;
         code = segment(&m, &S, t_end, level, want_table ? &store : NULL, out, 1);
         if (code < 0) goto done;
-        sg->t1 = S.t; memcpy(sg->y1, S.y, sizeof S.y); sg->k1 = store.n;
+        sg->t1 = S.t; memcpy(sg->y1, S.y, sizeof S.y); sg->k1 = store.n; sg->touchdown = code == 1;
         ++n_seg;
+        if (table_open) table_segment(&tb, 1);
         if (code == 0) { fail(out, AR_ENUMERIC, "the descent did not reach the ground within %g s", s->t_max); goto done; }
         if (code == 1) out->landed = 1;
         else { /* the flare: theta switches at h = h_flare */
@@ -681,10 +859,13 @@ int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta
     out->touchdown_time = S.t;
     out->touchdown_speed = S.y[1];
     out->omega_touchdown = S.y[2];
-    if (want_table && make_table(&m, seg, n_seg, &store, s->output_dt, out->landed, out) != AR_OK) {
-        if (out->status == AR_OK) fail(out, AR_ENUMERIC, "out of memory for the table (%g)", 0.);
+    if (table_open) {
+        table_open = 0;
+        if (table_finish(&tb, n_seg, 1, out) != AR_OK && out->status == AR_OK)
+            fail(out, AR_ENUMERIC, "out of memory for the table (%g)", 0.);
     }
 done:
+    if (table_open) table_finish(&tb, n_seg, 0, out); /* the integration failed: the worker stops */
     free(store.steps);
     out->n_rhs = m.nfev;
     out->n_warm = m.guess.n_warm;

@@ -10,7 +10,8 @@
  * rates and a cubic Hermite dense output, the automatic switch between the two (AR_METHOD_AUTO:
  * ROS34PW2 where the RK45 step is set by stability), the scenario's events (deployment at t_deploy as a
  * segment end, flare at h = h_flare and touchdown at h = 0 located on the dense output by Brent's
- * method to 4 eps, as solve_ivp does), the output table sampled like simulate_descent, and a batch
+ * method to 4 eps, as solve_ivp does), the output table sampled like simulate_descent (evaluated
+ * alongside the integration on a worker thread), and a batch
  * loop over designs on worker threads.
  */
 #ifndef AR_DESCENT_H
@@ -36,7 +37,9 @@ typedef struct {
     double rtol, atol;             /* error control of the integrator */
     double output_dt;              /* s, > 0: output table spacing; <= 0: no table */
     double t_max;                  /* s after deployment: give up (as simulate_descent's 1e5 s) */
-    int table_threads;             /* threads evaluating the output table's rows (<= 1: this one) */
+    int table_threads;             /* >= 2: a worker thread evaluates the table's rows alongside the
+                                      integration (then it and this thread share the rest); <= 1:
+                                      this thread, after the integration */
     double temperature_offset;     /* K: an ISA+dT day on the atmosphere model (0: the model) */
     double mass_factor;            /* total mass = (stage_mass + recovery mass) x mass_factor */
     /* inflow options of Scenario (applied to the rotor by ar_rotor_set_options) */

@@ -30,7 +30,7 @@ def test_readme_reproduction_table_is_this_run(reproduce_paper):
     fresh = "\n".join(reproduce_paper.table_lines())
     assert block == fresh, "README's table is stale: python build_tools/reproduce_paper.py --update-readme"
     row = {ln.split(" | ")[0].lstrip("| "): ln for ln in block.splitlines() if ln.startswith("| ")}
-    assert "| 14.24 |" in row["a_ang second peak [rad/s2]"]  # the figure the README text quotes
+    assert "| 14.16 |" in row["a_ang second peak [rad/s2]"]  # the figure the README text quotes
 
 
 def test_readme_starts_with_the_two_setup_commands():

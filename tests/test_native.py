@@ -273,3 +273,23 @@ def test_portable_build_gives_the_reference_bits(tmp_path, monkeypatch):
         k.set_reference_sections(False)
         for key in ref:
             np.testing.assert_array_equal(loop[key], ref[key])
+
+
+def test_a_compiler_that_refuses_the_fast_flags_gives_the_portable_build(tmp_path, monkeypatch):
+    """$CC rejecting -march=native (an old or foreign compiler): the build falls back to the portable
+    -O2 variant instead of failing, and that kernel evaluates the same rotor."""
+    import shutil as _shutil
+    from autorotation.native import library
+
+    gcc = _shutil.which("gcc") or _shutil.which("cc")
+    wrapper = tmp_path / "picky-cc"
+    wrapper.write_text(f'#!/bin/sh\nfor a in "$@"; do [ "$a" = "-march=native" ] && exit 1; done\nexec {gcc} "$@"\n')
+    wrapper.chmod(0o755)
+    monkeypatch.setenv("CC", str(wrapper))
+    folder = library.build(tmp_path / "kernel")
+    assert library.build_variant(folder) == "portable"
+    k = library.NativeKernel(folder)
+    pts = operating_points(50)
+    a = k.rotor_performance(k.rotor(*DESIGNS[0], inflow="momentum"), *pts)
+    b = KERNEL.rotor_performance(KERNEL.rotor(*DESIGNS[0], inflow="momentum"), *pts)
+    np.testing.assert_allclose(a["thrust"], b["thrust"], rtol=1e-9, atol=1e-9)

@@ -55,7 +55,8 @@ CFLAGS = ["-O2", "-fPIC", "-shared", "-std=c99", "-pthread"]  # the portable bui
 # libmvec's atan2 and log differ from libm's by a few ulp (ar_sections.c).
 FAST_CFLAGS = ["-O3", "-march=native", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off",
                "-fno-semantic-interposition", "-fopenmp-simd", "-DAR_VECTORIZE"]
-LIBMVEC = (["-DAR_LIBMVEC"], ["-lmvec"])
+# -z defs: a libmvec without the vector atan2 (glibc < 2.35) fails the link, not the first load
+LIBMVEC = (["-DAR_LIBMVEC"], ["-lmvec", "-Wl,-z,defs"])
 
 
 def variants() -> list[tuple[str, list[str], list[str]]]:

@@ -159,7 +159,10 @@ def main(argv=None):
     if not native.available():
         sys.exit("the compiled path is unavailable here (see the warning); nothing to compare")
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    print(f"load average at start: {load:.2f} on {os.cpu_count()} CPUs; batch threads: {native.default_threads()}")
+    from autorotation.native import library
+
+    print(f"load average at start: {load:.2f} on {os.cpu_count()} CPUs; batch threads: {native.default_threads()}; "
+          f"kernel build: {library.build_variant(native.kernel().folder)} ({native.kernel().folder.name})")
     simulate_descent(backend="numpy")  # warm-up: tables, kernel build
     simulate_descent()
     rows, cpu_rows = [], []

@@ -184,15 +184,15 @@ def test_table_rows_are_the_numpy_outputs_at_the_same_states():
 def test_table_grid_and_rows_evaluated_alongside_the_integration(inflow, monkeypatch):
     """The compiled table's times are output_times of each of its segments (free fall, deployed,
     flare), the very floats the numpy path builds; and the rows evaluated by the worker thread
-    alongside the integration (2 threads) are those this thread evaluates after it (1 thread): the
-    same bits with the paper inflow, to 1e-9 with the momentum root (whose warm starts differ where
-    the rows are split between the threads; termination 1e-12 m/s)."""
+    alongside the integration (2 threads) are those this thread evaluates after it (1 thread), bit
+    for bit, the momentum root's warm starts included (they restart with every chunk of rows, so
+    they do not depend on which thread takes a chunk); and a second run gives the same bits."""
     from autorotation.simulation.descent import output_times
 
     d, sc = Design(), Scenario(inflow=inflow, flare_height_m=20.0).validate()
     tables = {}
-    for threads in ("1", "2"):
-        monkeypatch.setenv("AUTOROTATION_THREADS", threads)
+    for threads in ("1", "2", "2 again"):
+        monkeypatch.setenv("AUTOROTATION_THREADS", threads.split()[0])
         r = native.run(d, sc, 1e-5, 0.05)
         tables[threads] = r["table"]
     tb = tables["2"]
@@ -204,11 +204,8 @@ def test_table_grid_and_rows_evaluated_alongside_the_integration(inflow, monkeyp
     np.testing.assert_array_equal(tb["t"], want)
     assert np.all(np.diff(want) <= 0.05 + 1e-12) and np.all(np.diff(want) >= 0)
     for k in tb:
-        if inflow == "paper":
-            np.testing.assert_array_equal(tables["1"][k], tb[k], err_msg=k)
-        else:
-            scale = max(float(np.max(np.abs(tb[k]))), 1e-300)
-            np.testing.assert_allclose(tables["1"][k], tb[k], rtol=1e-9, atol=1e-9 * scale, err_msg=k)
+        np.testing.assert_array_equal(tables["1"][k], tb[k], err_msg=k)
+        np.testing.assert_array_equal(tables["2 again"][k], tb[k], err_msg=k)
 
 
 def test_output_times_are_a_uniform_grid_from_the_segment_start():

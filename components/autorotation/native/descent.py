@@ -33,7 +33,8 @@ The table's rows (one rotor evaluation each, the larger part of a descent's cost
 output_dt) lie on a uniform grid from each segment's start (``simulate_descent.output_times``), so
 each is known once the integration has passed it: with ``default_threads()`` >= 2 a worker thread
 evaluates them alongside the integration, and the rows left at the touchdown are shared between it
-and the calling thread.
+and the calling thread, in chunks of 256 rows whose momentum warm starts begin afresh, so the table
+is the same bits whatever the thread count and timing.
 
 :func:`available` says whether the compiled path can be used here: without a C compiler (or if the
 build fails) it warns **once** with the reason and returns False, and the callers in

@@ -515,7 +515,10 @@ static int output_row(Model *m, double t, const double *y, double theta, int dep
  * end one is known as soon as the integration has passed it, so with s->table_threads >= 2 a worker
  * thread evaluates the rows (DescentModel.outputs, one rotor evaluation each) alongside the
  * integration, and once the touchdown is found the rows left are shared between it and this thread.
- * The momentum root of a row is warm-started from v_i extrapolated over the rows before it. */
+ * The rows go in chunks of AR_TABLE_CHUNK: within a chunk the momentum root of a row is
+ * warm-started from v_i extrapolated over the rows before it, and each chunk starts afresh, so a row
+ * is the same bits whichever thread evaluates it and however the chunks fall to the threads. */
+#define AR_TABLE_CHUNK 256
 typedef struct Table {
     Model proto;                 /* the model; each thread its own work area and inflow guess */
     Segment *seg;                /* seg[q] for q < n_open: t0, y0, theta, deployed, k0; for q < n_closed
@@ -525,11 +528,11 @@ typedef struct Table {
     long k_done;
     double t_done, dt;
     int finished;                /* 0 integrating, 1 done, -1 failed or abandoned */
-    long limit;                  /* the worker evaluates the rows before this one */
-    long next;                   /* the worker's next row */
-    int busy;                    /* 1 while the worker evaluates row `next` */
-    double *rows;                /* the worker's rows [0, next), AR_DESCENT_N_COLS each */
-    long cap;
+    long n_claimed;              /* chunks taken so far (in order) */
+    long n_chunks;               /* once finished: chunks of the table */
+    double *rows;                /* the worker's rows, at their place in the table */
+    long cap;                    /* rows the worker's buffer holds */
+    long *mine, n_mine, cap_mine; /* the chunks the worker evaluated */
     int status, worker;          /* the worker's AR_OK / AR_ENUMERIC; 1 if it runs */
 #ifdef AR_THREADS
     pthread_mutex_t mu;
@@ -580,7 +583,7 @@ static void table_segment(Table *tb, int closing) {
     unlock(tb, 1);
 }
 
-/* a row's place: segment q, grid index i, or the segment's end row */
+/* a row's place: segment q, grid index i, or the segment's end row; k: the step search's start */
 typedef struct { int q; long i; int end; long k; } RowPos;
 
 /* rows of segment sg at step dt (after its end) */
@@ -590,6 +593,19 @@ static long segment_rows(const Segment *sg, double dt) {
     while (m >= 1 && !(sg->t0 + (double)m * dt < sg->t1)) --m;
     while (sg->t0 + (double)(m + 1) * dt < sg->t1) ++m;
     return m + 2; /* i = 0..m and the end row */
+}
+
+/* the place of row r of the table (every segment closed) */
+static RowPos row_place(const Table *tb, long r) {
+    RowPos p = {0, 0, 0, 0};
+    int q;
+    for (q = 0; q < tb->n_closed; ++q) {
+        long n = segment_rows(tb->seg + q, tb->dt);
+        if (r < n) { p.q = q; p.end = r == n - 1; p.i = p.end ? 0 : r; p.k = tb->seg[q].k0; return p; }
+        r -= n;
+    }
+    p.q = tb->n_closed;
+    return p;
 }
 
 /* Is the row at p known yet?  1: yes, its time and state in t, y (p moves to the end row where the
@@ -629,14 +645,15 @@ static void row_advance(RowPos *p) {
     else ++p->i;
 }
 
-/* the row at (t, y) of segment q into row (prev: the rows before it in the same buffer, n_prev of
- * them, for the momentum root's guess: v_i extrapolated quadratically over the last three) */
+/* the row at (t, y) of segment q into row; n_prev: the rows of its chunk before it (the momentum
+ * root's guess: v_i extrapolated quadratically over the last three, else the previous row's root) */
 static int table_row(Model *m, const Table *tb, int q, double t, const double *y, double *row, long n_prev) {
     const Segment *sg = tb->seg + q;
     double yy[NY];
     memcpy(yy, y, sizeof yy);
     row[0] = t; row[14] = sg->theta; row[19] = sg->deployed ? 1. : 0.;
-    if (n_prev >= 3) { /* else the previous row's root (the guess as the last evaluation left it) */
+    if (n_prev == 0) { m->guess.v_i = NAN; m->guess.slope = 0.; } /* a chunk starts afresh */
+    if (n_prev >= 3) {
         const double *p1 = row - AR_DESCENT_N_COLS, *p2 = p1 - AR_DESCENT_N_COLS, *p3 = p2 - AR_DESCENT_N_COLS;
         double t1 = p1[0], t2 = p2[0], t3 = p3[0];
         if (p1[19] > 0. && p2[19] > 0. && p3[19] > 0. && p1[14] == row[14] && p2[14] == row[14]
@@ -648,6 +665,12 @@ static int table_row(Model *m, const Table *tb, int q, double t, const double *y
     return output_row(m, t, yy, sg->theta, sg->deployed, row);
 }
 
+/* take the next chunk (caller holds the lock): its index, or -1 when none is left */
+static long take_chunk(Table *tb) {
+    if (tb->finished < 0 || (tb->finished && tb->n_claimed >= tb->n_chunks)) return -1;
+    return tb->n_claimed++;
+}
+
 #ifdef AR_THREADS
 static void *table_worker(void *arg) {
     Table *tb = (Table *)arg;
@@ -655,40 +678,42 @@ static void *table_worker(void *arg) {
     ArWork wk;
     RowPos p = {0, 0, 0, 0};
     double t = 0., y[NY];
+    long c, seq = 0; /* seq: the chunk that follows the worker's last one (p is its place) */
     tb->status = AR_OK;
     if (ar_work_init(&wk) != AR_OK) { tb->status = AR_ENUMERIC; return NULL; }
     m.wk = &wk;
-    m.guess.v_i = NAN; m.guess.slope = 0.; m.guess.n_warm = m.guess.n_cold = 0;
+    m.guess.n_warm = m.guess.n_cold = 0;
     pthread_mutex_lock(&tb->mu);
-    for (;;) {
-        int ready;
-        if (tb->next >= tb->limit) break;
-        ready = row_state(tb, &p, &t, y);
-        if (ready < 0) break;
-        if (ready == 0) { pthread_cond_wait(&tb->cv, &tb->mu); continue; }
-        if (tb->next == tb->cap) { /* only this thread touches rows until it is joined */
-            long cap = tb->cap ? 2 * tb->cap : 4096;
-            double *q = (double *)realloc(tb->rows, (size_t)cap * AR_DESCENT_N_COLS * sizeof(double));
+    while (tb->status == AR_OK && (c = take_chunk(tb)) >= 0) {
+        long j, r0 = c * AR_TABLE_CHUNK;
+        if (c != seq) p = row_place(tb, r0); /* only after the integration: every segment closed */
+        if (tb->n_mine == tb->cap_mine) { /* only this thread touches its buffers until it is joined */
+            long cap = tb->cap_mine ? 2 * tb->cap_mine : 64, *q = (long *)realloc(tb->mine, (size_t)cap * sizeof(long));
+            if (!q) { tb->status = AR_ENUMERIC; break; }
+            tb->mine = q;
+            tb->cap_mine = cap;
+        }
+        tb->mine[tb->n_mine++] = c;
+        if (r0 + AR_TABLE_CHUNK > tb->cap) {
+            long cap = tb->cap ? 2 * tb->cap : 16 * AR_TABLE_CHUNK;
+            double *q;
+            while (cap < r0 + AR_TABLE_CHUNK) cap *= 2;
+            q = (double *)realloc(tb->rows, (size_t)cap * AR_DESCENT_N_COLS * sizeof(double));
             if (!q) { tb->status = AR_ENUMERIC; break; }
             tb->rows = q;
             tb->cap = cap;
         }
-        tb->busy = 1;
-        pthread_mutex_unlock(&tb->mu);
-        {
-            double *row = tb->rows + (size_t)AR_DESCENT_N_COLS * tb->next;
-            long n_prev = tb->next; /* rows of this buffer before it */
-            if (table_row(&m, tb, p.q, t, y, row, n_prev) != AR_OK) {
-                pthread_mutex_lock(&tb->mu);
-                tb->status = AR_ENUMERIC;
-                tb->busy = 0;
-                break;
-            }
+        for (j = 0; j < AR_TABLE_CHUNK; ++j) {
+            int ready = row_state(tb, &p, &t, y);
+            while (ready == 0) { pthread_cond_wait(&tb->cv, &tb->mu); ready = row_state(tb, &p, &t, y); }
+            if (ready < 0) break; /* the table ends in this chunk (or was abandoned) */
+            pthread_mutex_unlock(&tb->mu);
+            ready = table_row(&m, tb, p.q, t, y, tb->rows + (size_t)AR_DESCENT_N_COLS * (r0 + j), j);
+            pthread_mutex_lock(&tb->mu);
+            if (ready != AR_OK) { tb->status = AR_ENUMERIC; break; }
+            row_advance(&p);
         }
-        pthread_mutex_lock(&tb->mu);
-        ++tb->next;
-        tb->busy = 0;
-        row_advance(&p);
+        seq = c + 1;
     }
     pthread_mutex_unlock(&tb->mu);
     ar_work_free(&wk);
@@ -703,7 +728,6 @@ static void table_start(Table *tb, const Model *m, Segment *seg, Steps *store, d
     tb->seg = seg;
     tb->store = store;
     tb->dt = dt;
-    tb->limit = LONG_MAX;
     store->table = tb;
 #ifdef AR_THREADS
     if (m->s->table_threads >= 2 && pthread_mutex_init(&tb->mu, NULL) == 0) {
@@ -717,63 +741,66 @@ static void table_start(Table *tb, const Model *m, Segment *seg, Steps *store, d
         if (!tb->worker) pthread_mutex_destroy(&tb->mu);
     }
 #endif
-    if (!tb->worker) tb->limit = 0; /* this thread evaluates every row at the end */
 }
 
-/* after the integration: ok = 0 abandons the table; else the rows the worker has not taken are
- * shared with it, and the table is assembled in out */
+/* after the integration: ok = 0 abandons the table; else this thread takes the chunks the worker
+ * has not, and the table is assembled in out */
 static int table_finish(Table *tb, int n_seg, int ok, ArDescentResult *out) {
-    long total = 0, first, r;
+    long total = 0, c, k;
     int q, status = AR_OK;
-    RowPos p = {0, 0, 0, 0};
     Model m = tb->proto;
+    ArWork wk;
+    memset(&wk, 0, sizeof wk);
     lock(tb);
     tb->finished = ok ? 1 : -1;
     if (ok) {
         for (q = 0; q < n_seg; ++q) total += segment_rows(tb->seg + q, tb->dt);
-        /* the worker takes the rows up to the middle of what is left, this thread the rest */
-        long taken = tb->next + tb->busy;
-        if (tb->worker && tb->limit > taken) tb->limit = taken + (total - taken) / 2;
+        tb->n_chunks = (total + AR_TABLE_CHUNK - 1) / AR_TABLE_CHUNK;
     }
-    first = tb->worker ? tb->limit : 0;
     unlock(tb, 1);
     if (ok) {
         out->table = (double *)malloc((size_t)(total > 0 ? total : 1) * AR_DESCENT_N_COLS * sizeof(double));
-        if (!out->table) status = AR_ENUMERIC;
-    }
-    if (ok && status == AR_OK) { /* rows [first, total) here, after the worker's */
-        ArWork wk;
-        double t = 0., y[NY];
-        long skip = first;
-        if (ar_work_init(&wk) != AR_OK) status = AR_ENUMERIC;
+        if (!out->table || ar_work_init(&wk) != AR_OK) status = AR_ENUMERIC;
         m.wk = &wk;
-        m.guess.v_i = NAN; m.guess.slope = 0.; m.guess.n_warm = m.guess.n_cold = 0;
-        for (q = 0; q < n_seg && skip > 0; ++q) { /* to the place of row `first` */
-            long n = segment_rows(tb->seg + q, tb->dt);
-            if (skip >= n) { skip -= n; p.q = q + 1; }
-            else { p.q = q; p.i = skip < n - 1 ? skip : 0; p.end = skip == n - 1; skip = 0; }
-        }
-        for (r = first; status == AR_OK && r < total; ++r) {
-            double *row = out->table + (size_t)AR_DESCENT_N_COLS * r;
-            if (row_state(tb, &p, &t, y) != 1 || table_row(&m, tb, p.q, t, y, row, r - first) != AR_OK)
+        m.guess.n_warm = m.guess.n_cold = 0;
+    }
+    while (ok && status == AR_OK) {
+        long j, r0, r1;
+        RowPos p;
+        lock(tb);
+        c = take_chunk(tb);
+        unlock(tb, 0);
+        if (c < 0) break;
+        r0 = c * AR_TABLE_CHUNK;
+        r1 = r0 + AR_TABLE_CHUNK < total ? r0 + AR_TABLE_CHUNK : total;
+        p = row_place(tb, r0);
+        for (j = 0; status == AR_OK && r0 + j < r1; ++j) {
+            double t = 0., y[NY];
+            if (row_state(tb, &p, &t, y) != 1 ||
+                table_row(&m, tb, p.q, t, y, out->table + (size_t)AR_DESCENT_N_COLS * (r0 + j), j) != AR_OK)
                 status = AR_ENUMERIC;
             row_advance(&p);
         }
-        if (wk.w) ar_work_free(&wk);
     }
+    if (wk.w) ar_work_free(&wk);
 #ifdef AR_THREADS
     if (tb->worker) {
         pthread_join(tb->thread, NULL);
         pthread_cond_destroy(&tb->cv);
         pthread_mutex_destroy(&tb->mu);
-        if (ok && status == AR_OK) {
-            if (tb->status != AR_OK || tb->next != first) status = AR_ENUMERIC;
-            else if (first > 0) memcpy(out->table, tb->rows, (size_t)first * AR_DESCENT_N_COLS * sizeof(double));
+        if (ok && status == AR_OK && tb->status != AR_OK) status = AR_ENUMERIC;
+        for (k = 0; ok && status == AR_OK && k < tb->n_mine; ++k) { /* the worker's chunks into place */
+            long r0 = tb->mine[k] * AR_TABLE_CHUNK, n = total - r0 < AR_TABLE_CHUNK ? total - r0 : AR_TABLE_CHUNK;
+            if (n > 0) memcpy(out->table + (size_t)AR_DESCENT_N_COLS * r0, tb->rows + (size_t)AR_DESCENT_N_COLS * r0,
+                              (size_t)n * AR_DESCENT_N_COLS * sizeof(double));
         }
     }
 #endif
+    (void)k;
     free(tb->rows);
+    free(tb->mine);
     tb->rows = NULL;
+    tb->mine = NULL;
     tb->store->table = NULL;
     if (ok && status == AR_OK) out->n_rows = (int)total;
     else if (ok) fail(out, AR_ENUMERIC, "the outputs failed (%g)", 0.);

@@ -330,18 +330,9 @@ def element_floor():
     sqrt/div ~ 4 port-cycles, a table read (gather) one lane per cycle on each of two load ports;
     the clock from /proc/cpuinfo.  Latency, the short loop (20 sections = 2.5 vectors of 8) and
     everything outside the elements are left out: a floor, not a prediction."""
-    import casadi as ca
     from autorotation.native import library, sections
 
-    b = sections.SectionLoopBuilder()
-    names = {getattr(ca, n): n for n in dir(ca) if n.startswith("OP_")}
-    ops = {}
-    for f in (b.kinematics(), b.cell(), b.bilinear(), b.loads(), b.stall()):
-        for i in range(f.n_instructions()):
-            op = names[f.instruction_id(i)]
-            if op not in ("OP_INPUT", "OP_OUTPUT", "OP_CONST"):
-                ops[op] = ops.get(op, 0) + 1
-    reads = 2 * len(b.corner_offsets()[0]) + 2  # 8 polar corners, 2 stall angles
+    ops, reads = sections.SectionLoopBuilder().operation_counts()
     weight = {"OP_ATAN2": 40, "OP_LOG": 30, "OP_SQRT": 4, "OP_DIV": 4}
     port_ops = sum(n * weight.get(op, 1) for op, n in ops.items())
     flags = open("/proc/cpuinfo").read() if os.path.exists("/proc/cpuinfo") else ""

@@ -299,15 +299,21 @@ def build():
     # steps 6b-7
     alpha_deg, log10_re, cl, cd, alpha_stall_deg, lines = to_grid(columns)
     report += lines
-    source = [
+    arrays = polar_arrays((alpha_deg, log10_re, cl, cd, alpha_stall_deg), [
         "NACA 0012 section polar Cl(alpha, Re), Cd(alpha, Re), built by build_tools/build_polars.py",
         "data: thesis tables components/autorotation/physics/data/thesis_tables/{cl,cd}_{low,med,high}_re.csv "
         "(J. P. C. S. Marques, MSc thesis IST Lisbon; XFLR5 below ~19-28 deg blended with "
         "Re-independent wind-tunnel data up to 89.29 deg)",
-    ] + COMMON_SOURCE + report
-    arrays = dict(alpha_deg=alpha_deg, log10_re=log10_re, cl=cl, cd=cd,
-                  alpha_stall_deg=alpha_stall_deg, source=np.array(source))
+    ], report)
     return arrays, report
+
+
+def polar_arrays(grid, header, report) -> dict:
+    """The .npz arrays of a polar: its grid (alpha_deg, log10_re, cl, cd, alpha_stall_deg) and the
+    provenance lines (header, the steps common to every section, the build report)."""
+    alpha_deg, log10_re, cl, cd, alpha_stall_deg = grid
+    return dict(alpha_deg=alpha_deg, log10_re=log10_re, cl=cl, cd=cd, alpha_stall_deg=alpha_stall_deg,
+                source=np.array(header + COMMON_SOURCE + report))
 
 
 # --- another symmetric section, attached flow from NeuralFoil (--airfoil naca0015) -------------
@@ -407,7 +413,7 @@ def build_neuralfoil(airfoil, model_size=NEURALFOIL_MODEL_SIZE):
         + f"; over all Re >= 5e4: |d slope| <= {np.abs(check[check[:, 0] >= 5e4, 1]).max():.2f}/rad, "
         f"|d Cd0| <= {np.abs(check[check[:, 0] >= 5e4, 2]).max() * 1e4:.1f}e-4",
     ]
-    source = [
+    arrays = polar_arrays((alpha_deg, log10_re, cl, cd, alpha_stall_deg), [
         f"NACA {airfoil[4:]} section polar Cl(alpha, Re), Cd(alpha, Re), built by "
         f"build_tools/build_polars.py --airfoil {airfoil}",
         f"attached flow: NeuralFoil {neuralfoil.__version__} (P. D. Sharpe & R. J. Hansman, "
@@ -418,9 +424,7 @@ def build_neuralfoil(airfoil, model_size=NEURALFOIL_MODEL_SIZE):
         "above NeuralFoil's stall: blended from the critical angle into the thesis tables' "
         "Re-independent NACA 0012 wind-tunnel rows (19.29/29.29..89.29 deg; no NACA 0015 "
         "post-stall data in the project), as the paper blends XFLR5 and wind-tunnel data",
-    ] + COMMON_SOURCE + report
-    arrays = dict(alpha_deg=alpha_deg, log10_re=log10_re, cl=cl, cd=cd,
-                  alpha_stall_deg=alpha_stall_deg, source=np.array(source))
+    ], report)
     provenance = dict(
         airfoil=airfoil, command=f"python build_tools/build_polars.py --airfoil {airfoil}",
         generator="build_tools/build_polars.py", tool="NeuralFoil",
@@ -432,7 +436,7 @@ def build_neuralfoil(airfoil, model_size=NEURALFOIL_MODEL_SIZE):
         neuralfoil_options=dict(model_size=model_size, n_crit=N_CRIT, xtr_upper=1.0, xtr_lower=1.0),
         grid=dict(alpha_deg=[float(alpha_deg[0]), float(alpha_deg[-1]), ALPHA_STEP_DEG],
                   log10_re=[LOG10_RE_MIN, LOG10_RE_MAX, int(N_RE)]),
-        source=source)
+        source=arrays["source"].tolist())
     return arrays, report, provenance
 
 

@@ -61,6 +61,35 @@ def atmosphere_data(model: str) -> np.ndarray:
     return np.ascontiguousarray(_atm.get_atmosphere(model).table).ravel().astype("<f8")
 
 
+def polar_cell(polar: Polar, alpha, Re):
+    """The polar cell of (alpha, Re) in polar.bin's layout (:func:`polar_data`), as casadi
+    expressions: (base index of its (0, 0) Cl corner, fx, fy, j) from ``Polar.alpha_position /
+    alpha_cell / re_position / re_cell``, the cells numpy's lookup reads."""
+    i, fx = polar.alpha_cell(polar.alpha_position(alpha, CASADI), CASADI)
+    j, fy = polar.re_cell(polar.re_position(Re, CASADI), CASADI)
+    return 2.0 * (i + float(polar.alpha_deg.size) * j), fx, fy, j
+
+
+def corner_offset(polar: Polar, di, dj, k) -> float:
+    """Offset from a cell's base index of its corner (alpha row + di, Re column + dj), coefficient
+    k (0 = Cl, 1 = Cd), in polar.bin's layout."""
+    return 2.0 * (di + float(polar.alpha_deg.size) * dj) + k
+
+
+CORNERS = ((0, 0), (0, 1), (1, 0), (1, 1))  # the order of polars.cell_coefficients' arguments
+
+
+def bilinear_coefficient(corners, fx, fy):
+    """One coefficient from its four corner values (in CORNERS order): polars.bilinear of
+    polars.cell_coefficients, numpy's formula."""
+    return _polars.bilinear(*_polars.cell_coefficients(*corners), fx, fy)
+
+
+def stall_angle_from(a_j, a_j1, fy):
+    """Polar.stall_angle_rad from the critical angles (deg) of Re columns j, j + 1."""
+    return _polars.linear(a_j, a_j1, fy) * _polars.DEG_TO_RAD
+
+
 class KernelBuilder:
     """Builds the casadi functions of the module docstring for one polar database."""
 
@@ -83,15 +112,11 @@ class KernelBuilder:
         (polar.bin's layout: index k + 2 (i + n_alpha j)) by casadi's indexed read (``get_nz``),
         which generates inline C (a casadi interpolant generates a generic n-d loop, ~3x slower)."""
         p = self.polar
-        n_a = float(p.alpha_deg.size)
 
         def fn(alpha, Re):
-            i, fx = p.alpha_cell(p.alpha_position(alpha, CASADI), CASADI)
-            j, fy = p.re_cell(p.re_position(Re, CASADI), CASADI)
-            base = 2.0 * (i + n_a * j)
-            corner = lambda di, dj, k: data.get_nz(False, base + (2.0 * (di + n_a * dj) + k))
-            cl, cd = (_polars.bilinear(*_polars.cell_coefficients(corner(0, 0, k), corner(0, 1, k),
-                                                                   corner(1, 0, k), corner(1, 1, k)), fx, fy)
+            base, fx, fy, _ = polar_cell(p, alpha, Re)
+            corner = lambda di, dj, k: data.get_nz(False, base + corner_offset(p, di, dj, k))
+            cl, cd = (bilinear_coefficient([corner(di, dj, k) for di, dj in CORNERS], fx, fy)
                       for k in (0.0, 1.0))
             return cl, cd
         return fn
@@ -101,7 +126,7 @@ class KernelBuilder:
         p = self.polar
         j, fy = p.re_cell(p.re_position(Re, CASADI), CASADI)
         a = self._stall_deg
-        return _polars.linear(a.get_nz(False, j), a.get_nz(False, j + 1.0), fy) * _polars.DEG_TO_RAD
+        return stall_angle_from(a.get_nz(False, j), a.get_nz(False, j + 1.0), fy)
 
     def element(self, loads_only=False):
         ca = self.ca

@@ -47,7 +47,8 @@ def find_compiler() -> str | None:
 
 LIB_NAME = "libautorotation_native" + (".dll" if sys.platform == "win32" else
                                        ".dylib" if sys.platform == "darwin" else ".so")
-CFLAGS = ["-O2", "-fPIC", "-shared", "-std=c99", "-pthread"]  # the portable build (always works)
+CFLAGS = ["-fPIC", "-shared", "-std=c99", "-pthread"]  # every build
+PORTABLE_CFLAGS = ["-O2"]  # the portable build (always works)
 # the fast build: -O3 and this CPU's instruction set (-march=native), the section loop vectorised
 # (-fopenmp-simd, AR_VECTORIZE; -fno-trapping-math lets floor vectorise), with glibc's libmvec
 # (AR_LIBMVEC, -lmvec) for its atan2 and log on x86-64 Linux.  None of these changes a result:
@@ -60,9 +61,9 @@ LIBMVEC = (["-DAR_LIBMVEC"], ["-lmvec", "-Wl,-z,defs"])
 
 
 def variants() -> list[tuple[str, list[str], list[str]]]:
-    """The builds tried in order, (name, extra compile flags, extra libraries); $AUTOROTATION_BUILD
+    """The builds tried in order, (name, compile flags beyond CFLAGS, extra libraries); $AUTOROTATION_BUILD
     = "portable" keeps to the portable one."""
-    portable = ("portable", [], [])
+    portable = ("portable", PORTABLE_CFLAGS, [])
     if os.environ.get("AUTOROTATION_BUILD", "").lower() == "portable":
         return [portable]
     out = []
@@ -101,11 +102,11 @@ def build(directory: Path | None = None) -> Path:
     try:
         codegen.write_kernel(tmp)
         sources = sorted(str(f) for f in tmp.glob("*.c"))
-        for name, extra, libs in variants():
-            cmd = cc.split() + CFLAGS[1:] + (extra or CFLAGS[:1]) + ["-o", str(tmp / LIB_NAME)] + sources + libs + ["-lm"]
+        for name, flags, libs in variants():
+            cmd = cc.split() + CFLAGS + flags + ["-o", str(tmp / LIB_NAME)] + sources + libs + ["-lm"]
             proc = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp)
             if proc.returncode == 0:
-                (tmp / "BUILD").write_text(f"{name}\n{' '.join(cc.split() + CFLAGS[1:] + (extra or CFLAGS[:1]) + libs)}\n")
+                (tmp / "BUILD").write_text(f"{name}\n{' '.join(cc.split() + CFLAGS + flags + libs)}\n")
                 break
         else:
             raise NativeUnavailable(f"compiling the native kernel failed ({' '.join(cmd[:2])} ...): "

@@ -13,14 +13,15 @@ for (Cl, Cd); the loop body is then the instruction lists of four casadi SX func
 operation by operation in casadi's order (:func:`emit`):
 
 1. kinematics: (U_P, omega, theta, rho, mu, c, x) -> (alpha, Re)            (eqs. 1-5)
-2. polar cell: (alpha, Re) -> (base index, fx, fy, j)   ``Polar.alpha_position/alpha_cell/re_position/
-   re_cell``, the index arithmetic of :meth:`.expressions.KernelBuilder.polar_fn`
-3. the eight corner reads of the polar table (bounds-checked like casadi's indexed read: NaN outside),
-   then bilinear (Cl, Cd) from ``polars.cell_coefficients`` / ``bilinear``
+2. polar cell: (alpha, Re) -> (base index, fx, fy, j)   :func:`.expressions.polar_cell`, the cell
+   :meth:`.expressions.KernelBuilder.polar_fn` reads
+3. the eight corner reads of the polar table (bounds-checked like casadi's indexed read: NaN outside,
+   offsets :func:`.expressions.corner_offset`), then bilinear (Cl, Cd)
+   (:func:`.expressions.bilinear_coefficient`)
 4. loads: (U_P, omega, rho, N_b, c, x, dx, Cl, Cd) -> (dT, dQ)            (eqs. 6-9)
 
-and, for the full element, the stall lookup of :meth:`.expressions.KernelBuilder.stall_angle` and
-``rotor.stalled_span``.  The per-element casadi functions (``arx_element``, ``arx_element_loads``)
+and, for the full element, the stall lookup (:func:`.expressions.stall_angle_from` on the critical
+angles of the Re cell, as :meth:`.expressions.KernelBuilder.stall_angle`) and ``rotor.stalled_span``.  The per-element casadi functions (``arx_element``, ``arx_element_loads``)
 stay in the kernel as the reference the tests compare this loop against (``ar_rotor_thrust_torque``
 takes them when ``ArWork.reference_sections`` is set): without vector math both give the same bits,
 with libmvec the terms differ by a few ulp (its atan2 and log are within 4 ulp of libm's).
@@ -29,10 +30,10 @@ from __future__ import annotations
 
 import math
 
-from ..physics import polars as _polars
 from ..physics import rotor as _rotor
 from ..physics.backend import CASADI
 from ..physics.polars import Polar, default_polar
+from .expressions import CORNERS, bilinear_coefficient, corner_offset, polar_cell, stall_angle_from
 
 # casadi SX operation -> C (``a``, ``b``: the operands); the loop body is plain C99 on doubles
 _UNARY = {"OP_ASSIGN": "{a}", "OP_NEG": "(-{a})", "OP_EXP": "exp({a})", "OP_LOG": "log({a})",
@@ -66,9 +67,7 @@ def emit(f, inputs, outputs, tag: str) -> list[str]:
     """C statements evaluating the casadi SX function ``f`` (scalar inputs and outputs) in casadi's
     instruction order: ``inputs`` are C expressions for f's inputs, ``outputs`` the C lvalues its
     outputs are assigned to; the work variables are ``double <tag><k>``."""
-    import casadi as ca
-
-    names = {getattr(ca, n): n for n in dir(ca) if n.startswith("OP_")}
+    names = _op_names()
     if len(inputs) != f.n_in() or len(outputs) != f.n_out():
         raise ValueError(f"{f.name()}: {f.n_in()} inputs / {f.n_out()} outputs expected")
     if any(f.nnz_in(i) != 1 for i in range(f.n_in())) or any(f.nnz_out(i) != 1 for i in range(f.n_out())):
@@ -122,24 +121,20 @@ class SectionLoopBuilder:
                                                self.chord, self.x], [self.alpha, self.Re])
 
     def cell(self):
-        """(alpha, Re) -> (base, fx, fy, j): the cell of .expressions.KernelBuilder.polar_fn."""
-        ca, p = self.ca, self.polar
+        """(alpha, Re) -> (base, fx, fy, j): .expressions.polar_cell, the cell KernelBuilder.polar_fn reads."""
+        ca = self.ca
         alpha, Re = ca.SX.sym("alpha"), ca.SX.sym("Re")
-        i, fx = p.alpha_cell(p.alpha_position(alpha, CASADI), CASADI)
-        j, fy = p.re_cell(p.re_position(Re, CASADI), CASADI)
-        base = 2.0 * (i + float(p.alpha_deg.size) * j)
-        return ca.Function("cell", [alpha, Re], [base, fx, fy, j])
+        return ca.Function("cell", [alpha, Re], list(polar_cell(self.polar, alpha, Re)))
 
     def corner_offsets(self):
-        """Offsets from the cell's base index of the corners (di, dj, k) in polar.bin's layout."""
-        n_a = float(self.polar.alpha_deg.size)
-        return [[2.0 * (di + n_a * dj) + k for (di, dj) in ((0, 0), (0, 1), (1, 0), (1, 1))] for k in (0.0, 1.0)]
+        """Offsets from the cell's base index of the corners (CORNERS order) of Cl and of Cd."""
+        return [[corner_offset(self.polar, di, dj, k) for di, dj in CORNERS] for k in (0.0, 1.0)]
 
     def bilinear(self):
         ca = self.ca
         g = [[ca.SX.sym(f"g{k}{c}") for c in range(4)] for k in range(2)]
         fx, fy = ca.SX.sym("fx"), ca.SX.sym("fy")
-        cl, cd = (_polars.bilinear(*_polars.cell_coefficients(*g[k]), fx, fy) for k in range(2))
+        cl, cd = (bilinear_coefficient(g[k], fx, fy) for k in range(2))
         return ca.Function("bilinear", g[0] + g[1] + [fx, fy], [cl, cd])
 
     def loads(self):
@@ -150,8 +145,31 @@ class SectionLoopBuilder:
         """(alpha, a_j, a_j+1, fy, dx) -> stalled span: KernelBuilder.stall_angle + rotor.stalled_span."""
         ca = self.ca
         alpha, a0, a1, fy, dx = (ca.SX.sym(n) for n in ("alpha", "a0", "a1", "fy", "dx"))
-        stall = _polars.linear(a0, a1, fy) * _polars.DEG_TO_RAD
+        stall = stall_angle_from(a0, a1, fy)
         return ca.Function("stall", [alpha, a0, a1, fy, dx], [_rotor.stalled_span(alpha, stall, dx, CASADI)])
+
+
+    def blocks(self):
+        """The loop body's SX functions, in emission order (the stall block only in ar_sections_element)."""
+        return [self.kinematics(), self.cell(), self.bilinear(), self.loads(), self.stall()]
+
+    def operation_counts(self) -> tuple[dict, int]:
+        """({casadi operation: count}, table reads) of one full element of the loop (the physical
+        floor estimate of build_tools/benchmark_descent.py)."""
+        names = _op_names()
+        ops = {}
+        for f in self.blocks():
+            for i in range(f.n_instructions()):
+                op = names[f.instruction_id(i)]
+                if op not in ("OP_INPUT", "OP_OUTPUT", "OP_CONST"):
+                    ops[op] = ops.get(op, 0) + 1
+        return ops, sum(len(o) for o in self.corner_offsets()) + 2  # + the two stall angles
+
+
+def _op_names() -> dict:
+    import casadi as ca
+
+    return {getattr(ca, n): n for n in dir(ca) if n.startswith("OP_")}
 
 
 _ARGS = ("int n, double U_P, double omega, double theta, double rho, double mu, double nb, double chord, "

@@ -671,13 +671,33 @@ static long take_chunk(Table *tb) {
     return tb->n_claimed++;
 }
 
+/* Up to n rows from place *p into dst (dst[0] the chunk's first row), waiting (the worker, during
+ * the integration) for rows not known yet; the caller holds the lock, released around each row's
+ * evaluation.  Returns the rows evaluated (fewer where the table ends), -1 if a row failed. */
+static long eval_chunk(Table *tb, Model *m, RowPos *p, long n, double *dst) {
+    double t = 0., y[NY];
+    long j;
+    for (j = 0; j < n; ++j) {
+        int ready = row_state(tb, p, &t, y), st;
+#ifdef AR_THREADS
+        while (ready == 0 && tb->worker) { pthread_cond_wait(&tb->cv, &tb->mu); ready = row_state(tb, p, &t, y); }
+#endif
+        if (ready != 1) break; /* the table ends in this chunk (or was abandoned) */
+        unlock(tb, 0);
+        st = table_row(m, tb, p->q, t, y, dst + (size_t)AR_DESCENT_N_COLS * j, j);
+        lock(tb);
+        if (st != AR_OK) return -1;
+        row_advance(p);
+    }
+    return j;
+}
+
 #ifdef AR_THREADS
 static void *table_worker(void *arg) {
     Table *tb = (Table *)arg;
     Model m = tb->proto;
     ArWork wk;
     RowPos p = {0, 0, 0, 0};
-    double t = 0., y[NY];
     long c, seq = 0; /* seq: the chunk that follows the worker's last one (p is its place) */
     tb->status = AR_OK;
     if (ar_work_init(&wk) != AR_OK) { tb->status = AR_ENUMERIC; return NULL; }
@@ -685,7 +705,7 @@ static void *table_worker(void *arg) {
     m.guess.n_warm = m.guess.n_cold = 0;
     pthread_mutex_lock(&tb->mu);
     while (tb->status == AR_OK && (c = take_chunk(tb)) >= 0) {
-        long j, r0 = c * AR_TABLE_CHUNK;
+        long r0 = c * AR_TABLE_CHUNK;
         if (c != seq) p = row_place(tb, r0); /* only after the integration: every segment closed */
         if (tb->n_mine == tb->cap_mine) { /* only this thread touches its buffers until it is joined */
             long cap = tb->cap_mine ? 2 * tb->cap_mine : 64, *q = (long *)realloc(tb->mine, (size_t)cap * sizeof(long));
@@ -703,15 +723,9 @@ static void *table_worker(void *arg) {
             tb->rows = q;
             tb->cap = cap;
         }
-        for (j = 0; j < AR_TABLE_CHUNK; ++j) {
-            int ready = row_state(tb, &p, &t, y);
-            while (ready == 0) { pthread_cond_wait(&tb->cv, &tb->mu); ready = row_state(tb, &p, &t, y); }
-            if (ready < 0) break; /* the table ends in this chunk (or was abandoned) */
-            pthread_mutex_unlock(&tb->mu);
-            ready = table_row(&m, tb, p.q, t, y, tb->rows + (size_t)AR_DESCENT_N_COLS * (r0 + j), j);
-            pthread_mutex_lock(&tb->mu);
-            if (ready != AR_OK) { tb->status = AR_ENUMERIC; break; }
-            row_advance(&p);
+        if (eval_chunk(tb, &m, &p, AR_TABLE_CHUNK, tb->rows + (size_t)AR_DESCENT_N_COLS * r0) < 0) {
+            tb->status = AR_ENUMERIC;
+            break;
         }
         seq = c + 1;
     }
@@ -748,41 +762,21 @@ static void table_start(Table *tb, const Model *m, Segment *seg, Steps *store, d
 static int table_finish(Table *tb, int n_seg, int ok, ArDescentResult *out) {
     long total = 0, c, k;
     int q, status = AR_OK;
-    Model m = tb->proto;
-    ArWork wk;
-    memset(&wk, 0, sizeof wk);
+    Model m = tb->proto; /* with the integration's work area, free now */
     lock(tb);
     tb->finished = ok ? 1 : -1;
     if (ok) {
         for (q = 0; q < n_seg; ++q) total += segment_rows(tb->seg + q, tb->dt);
         tb->n_chunks = (total + AR_TABLE_CHUNK - 1) / AR_TABLE_CHUNK;
+        out->table = (double *)malloc((size_t)(total > 0 ? total : 1) * AR_DESCENT_N_COLS * sizeof(double));
+        if (!out->table) status = AR_ENUMERIC;
+    }
+    while (ok && status == AR_OK && (c = take_chunk(tb)) >= 0) { /* the chunks the worker has not taken */
+        long r0 = c * AR_TABLE_CHUNK, n = total - r0 < AR_TABLE_CHUNK ? total - r0 : AR_TABLE_CHUNK;
+        RowPos p = row_place(tb, r0);
+        if (eval_chunk(tb, &m, &p, n, out->table + (size_t)AR_DESCENT_N_COLS * r0) != n) status = AR_ENUMERIC;
     }
     unlock(tb, 1);
-    if (ok) {
-        out->table = (double *)malloc((size_t)(total > 0 ? total : 1) * AR_DESCENT_N_COLS * sizeof(double));
-        if (!out->table || ar_work_init(&wk) != AR_OK) status = AR_ENUMERIC;
-        m.wk = &wk;
-        m.guess.n_warm = m.guess.n_cold = 0;
-    }
-    while (ok && status == AR_OK) {
-        long j, r0, r1;
-        RowPos p;
-        lock(tb);
-        c = take_chunk(tb);
-        unlock(tb, 0);
-        if (c < 0) break;
-        r0 = c * AR_TABLE_CHUNK;
-        r1 = r0 + AR_TABLE_CHUNK < total ? r0 + AR_TABLE_CHUNK : total;
-        p = row_place(tb, r0);
-        for (j = 0; status == AR_OK && r0 + j < r1; ++j) {
-            double t = 0., y[NY];
-            if (row_state(tb, &p, &t, y) != 1 ||
-                table_row(&m, tb, p.q, t, y, out->table + (size_t)AR_DESCENT_N_COLS * (r0 + j), j) != AR_OK)
-                status = AR_ENUMERIC;
-            row_advance(&p);
-        }
-    }
-    if (wk.w) ar_work_free(&wk);
 #ifdef AR_THREADS
     if (tb->worker) {
         pthread_join(tb->thread, NULL);

@@ -673,23 +673,31 @@ static long take_chunk(Table *tb) {
 
 /* Up to n rows from place *p into dst (dst[0] the chunk's first row), waiting (the worker, during
  * the integration) for rows not known yet; the caller holds the lock, released around each row's
- * evaluation.  Returns the rows evaluated (fewer where the table ends), -1 if a row failed. */
+ * evaluation, and for the whole chunk once the integration is over (nothing a row reads changes
+ * then: two threads taking the lock for every row made each other wait).  Returns the rows
+ * evaluated (fewer where the table ends), -1 if a row failed. */
 static long eval_chunk(Table *tb, Model *m, RowPos *p, long n, double *dst) {
     double t = 0., y[NY];
     long j;
+    int settled = tb->finished != 0, st = AR_OK;
+    if (settled) unlock(tb, 0);
     for (j = 0; j < n; ++j) {
-        int ready = row_state(tb, p, &t, y), st;
+        int ready = row_state(tb, p, &t, y);
 #ifdef AR_THREADS
-        while (ready == 0 && tb->worker) { pthread_cond_wait(&tb->cv, &tb->mu); ready = row_state(tb, p, &t, y); }
+        while (ready == 0 && tb->worker && !settled) {
+            pthread_cond_wait(&tb->cv, &tb->mu);
+            ready = row_state(tb, p, &t, y);
+        }
 #endif
         if (ready != 1) break; /* the table ends in this chunk (or was abandoned) */
-        unlock(tb, 0);
+        if (!settled) unlock(tb, 0);
         st = table_row(m, tb, p->q, t, y, dst + (size_t)AR_DESCENT_N_COLS * j, j);
-        lock(tb);
-        if (st != AR_OK) return -1;
+        if (!settled) lock(tb);
+        if (st != AR_OK) break;
         row_advance(p);
     }
-    return j;
+    if (settled) lock(tb);
+    return st == AR_OK ? j : -1;
 }
 
 #ifdef AR_THREADS

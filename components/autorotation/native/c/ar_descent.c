@@ -610,6 +610,9 @@ typedef struct Table {
     long cap;                    /* rows the worker's buffer holds */
     long *mine, n_mine, cap_mine; /* the chunks the worker evaluated */
     int status, worker;          /* the worker's AR_OK / AR_ENUMERIC; 1 if it runs */
+    int waiting;                 /* the worker sleeps on cv until t_done passes t_wanted (a grid row's
+                                    time) or, t_wanted infinite, a segment opens, closes or all ends */
+    double t_wanted;
 #ifdef AR_THREADS
     pthread_mutex_t mu;
     pthread_cond_t cv;
@@ -647,7 +650,9 @@ static int push_step(Steps *s, const Step *st, double t_done) {
         s->cap = cap;
     }
     s->steps[s->n++] = *st;
-    if (tb) { tb->k_done = s->n; tb->t_done = t_done; unlock(tb, 1); }
+    /* wake the worker only when its row became known: a wake-up per step cost a context switch
+       each (a fifth of a descent's time without table rows between the events) */
+    if (tb) { tb->k_done = s->n; tb->t_done = t_done; unlock(tb, tb->waiting && t_done > tb->t_wanted); }
     return 1;
 }
 
@@ -764,7 +769,12 @@ static long eval_chunk(Table *tb, Model *m, RowPos *p, long n, double *dst) {
         int ready = row_state(tb, p, &t, y);
 #ifdef AR_THREADS
         while (ready == 0 && tb->worker && !settled) {
+            /* the time the row needs the integration past, if it is a grid row of an open segment */
+            tb->t_wanted = (p->q < tb->n_open && p->q >= tb->n_closed && !p->end && p->i > 0)
+                           ? tb->seg[p->q].t0 + (double)p->i * tb->dt : INFINITY;
+            tb->waiting = 1;
             pthread_cond_wait(&tb->cv, &tb->mu);
+            tb->waiting = 0;
             ready = row_state(tb, p, &t, y);
         }
 #endif

@@ -14,6 +14,14 @@
 
 #define call ar_call_generated
 
+/* the element arrays on a cache line: the vectorised section loop then needs no scalar peel to
+ * align its stores (without this a fifth of its elements went through scalar atan2 and log) */
+#if defined(__GNUC__) || defined(__clang__)
+#define AR_ALIGNED __attribute__((aligned(64)))
+#else
+#define AR_ALIGNED
+#endif
+
 int ar_oblique_check(int n_psi, int gradient, double V_h, char *err, size_t n_err) {
     if (n_psi < 1 || n_psi > AR_MAX_AZIMUTHS) {
         if (err && n_err) snprintf(err, n_err, "n_psi must be an integer in [1, %d], got %d", AR_MAX_AZIMUTHS, n_psi);
@@ -35,8 +43,10 @@ int ar_oblique_check(int n_psi, int gradient, double V_h, char *err, size_t n_er
 #define N_SUMS 7
 static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
                  double V_h, double omega, double theta, double rho, double mu, double v_i, double hub[N_SUMS]) {
-    double el[N_SUMS][AR_MAX_SECTIONS], kx = 0., ky = 0., U_P0 = V_c - v_i;
-    int k, m, sym;
+    double el[N_SUMS][AR_MAX_SECTIONS] AR_ALIGNED, kx = 0., ky = 0., U_P0 = V_c - v_i;
+    double sp[AR_MAX_AZIMUTHS], cp[AR_MAX_AZIMUTHS], wt[AR_MAX_AZIMUTHS];
+    const int n = r->n_sections, per_call = AR_MAX_SECTIONS / r->n_sections;
+    int k, m, sym, n_az = 0, first;
     ++wk->n_sweeps;
     if (gradient == AR_GRADIENT_DREES) {
         const double *in[4] = {&U_P0, &V_h, &omega, &r->radius};
@@ -47,7 +57,6 @@ static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int
      * on an even grid each such pair is swept once, weight 2 (self-paired psi = pi/2, 3 pi/2: 1), and
      * its side force and pitching moment, which cancel, are 0 */
     sym = gradient == AR_GRADIENT_NONE && n_psi % 2 == 0;
-    for (m = 0; m < N_SUMS; ++m) hub[m] = 0.;
     for (k = 0; k < n_psi; ++k) {
         int partner = k < n_psi / 2 ? n_psi / 2 - 1 - k : 3 * n_psi / 2 - 1 - k;
         /* oblique.azimuths: psi_k = 2 pi (k + 1/2) / n_psi */
@@ -56,10 +65,20 @@ static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int
             if (partner < k) continue;
             w = partner > k ? 2.0 : 1.0;
         }
-        ar_oblique_sections(r->n_sections, U_P0, v_i, omega, V_h, sin(psi), cos(psi), theta, rho, mu, r->nb,
+        sp[n_az] = sin(psi);
+        cp[n_az] = cos(psi);
+        wt[n_az++] = w;
+    }
+    for (m = 0; m < N_SUMS; ++m) hub[m] = 0.;
+    /* the swept azimuths per_call at a time in one loop over their elements (full vector lanes),
+     * then each azimuth's section sums in azimuth order */
+    for (first = 0; first < n_az; first += per_call) {
+        const int nk = n_az - first < per_call ? n_az - first : per_call;
+        ar_oblique_sections(nk, n, U_P0, v_i, omega, V_h, sp + first, cp + first, theta, rho, mu, r->nb,
                             r->chord, r->dx, r->radius, kx, ky, r->root_cutout, t->polar, el[0], el[1], el[2],
                             el[3], el[4], el[5], el[6]);
-        for (m = 0; m < N_SUMS; ++m) hub[m] += w * ar_pairwise_sum(el[m], r->n_sections);
+        for (k = 0; k < nk; ++k)
+            for (m = 0; m < N_SUMS; ++m) hub[m] += wt[first + k] * ar_pairwise_sum(el[m] + k * n, n);
     }
     for (m = 0; m < N_SUMS; ++m) {
         hub[m] = (sym && (m == 3 || m == 5)) ? 0. : hub[m] / (double)n_psi;
@@ -73,6 +92,8 @@ typedef struct {
     int n_psi, gradient;
     double V_c, V_h, omega, theta, rho, mu, weight, kg;
     int failed;
+    int swept;                 /* a residual has swept the blade: its v_i and hub sums below */
+    double swept_v_i, swept_hub[N_SUMS];
 } Oblique;
 
 /* oblique._solve_inflow's residual: v_i - oblique_inflow_curve(V_c, V_h, load, rho, A_eff, v_i) with the
@@ -85,6 +106,9 @@ static double residual(void *ctx, double v_i) {
     if (r->inflow != AR_INFLOW_PAPER) {
         if (sweep(p->t, p->wk, r, p->n_psi, p->gradient, p->V_c, p->V_h, p->omega, p->theta, p->rho, p->mu,
                   v_i, hub) != AR_OK) { p->failed = 1; return NAN; }
+        p->swept = 1;
+        p->swept_v_i = v_i;
+        memcpy(p->swept_hub, hub, sizeof hub);
         load = hub[0];
         A = ar_rotor_momentum_area(p->wk, r, p->V_c - v_i, p->omega);
         if (!isfinite(A)) { p->failed = 1; return NAN; }
@@ -124,12 +148,9 @@ static int solve(Oblique *p, ArInflowGuess *guess, double *v_i) {
     return AR_OK;
 }
 
-int ar_rotor_oblique_at(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
-                        double V_h, double omega, double theta, double rho, double mu, double v_i,
-                        ArObliqueOut *o) {
-    double hub[N_SUMS];
-    int s = sweep(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, v_i, hub);
-    if (s != AR_OK) return s;
+/* ArObliqueOut from the hub sums of a sweep at v_i */
+static int finish(ArWork *wk, const ArRotor *r, double V_c, double V_h, double omega, double v_i,
+                  const double hub[N_SUMS], ArObliqueOut *o) {
     o->thrust = hub[0]; o->torque = hub[1]; o->H = hub[2]; o->side_force = hub[3];
     o->rolling_moment = hub[4]; o->pitching_moment = hub[5]; o->profile_power = hub[6];
     o->v_i = v_i;
@@ -141,6 +162,15 @@ int ar_rotor_oblique_at(const ArTables *t, ArWork *wk, const ArRotor *r, int n_p
     }
     o->domega_dt = ar_rotor_spin_rate(wk, r, o->torque);
     return isfinite(o->domega_dt) ? AR_OK : AR_ENUMERIC;
+}
+
+int ar_rotor_oblique_at(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
+                        double V_h, double omega, double theta, double rho, double mu, double v_i,
+                        ArObliqueOut *o) {
+    double hub[N_SUMS];
+    int s = sweep(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, v_i, hub);
+    if (s != AR_OK) return s;
+    return finish(wk, r, V_c, V_h, omega, v_i, hub, o);
 }
 
 int ar_rotor_oblique(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
@@ -174,6 +204,9 @@ int ar_rotor_oblique_from(const ArTables *t, ArWork *wk, const ArRotor *r, int n
         if (!isfinite(p.kg)) return AR_ENUMERIC;
         s = solve(&p, guess, &v_i);
         if (s != AR_OK) return s;
+        /* the root is, as a rule, the last point a residual swept (the secant returns its last
+         * iterate): that sweep's sums are the loads at the root, the same bits, no further sweep */
+        if (p.swept && p.swept_v_i == v_i) return finish(wk, r, V_c, V_h, omega, v_i, p.swept_hub, o);
     }
     return ar_rotor_oblique_at(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, v_i, o);
 }

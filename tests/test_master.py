@@ -305,11 +305,11 @@ def test_descent_fmu_ends_at_touchdown_with_pitch_and_deployment_outputs(descent
     r = descent_default_run.result
     c = {k: np.asarray(v) for k, v in r["columns"].items()}
     t, td = c["time"], c["touched_down"] > 0
-    # the run stops at the first communication point after the touchdown (fmi2Discard +
-    # fmi2Terminated), not at the default stop time: one frozen copy of the last point at most
+    # the step that reaches the ground ends there (fmi2Discard, fmi2Terminated, fmi2LastSuccessfulTime
+    # = the touchdown): the last row is the touchdown instant, once, not a grid point after it
     assert t[-1] < r["stop_time"] - 100.0
-    assert t[-1] - c["touchdown_time"][-1] < 1.0
-    assert 1 <= td.sum() <= 2 and np.all(td[-td.sum():])
+    assert t[-1] == pytest.approx(c["touchdown_time"][-1], rel=1e-12)
+    assert td.sum() == 1 and td[-1] and np.all(np.diff(t) > 0)
     # the new outputs: collective pitch (design, then the flare's 0 below 20 m) and deployment
     assert {"pitch", "deployed"} <= set(r["names"])
     assert c["pitch"][0] == pytest.approx(GA.theta_rad, abs=1e-15) and c["pitch"][-1] == 0.0

@@ -10,12 +10,13 @@ Defaults run the paper's scenario (section 3.4.1): the GA design (table 1) relea
 3000 m, rotor deployed after 3.09 s, collective flare to theta = 0 below 20 m; ``flare_height <= 0``
 disables the flare.  ``fmpy simulate descent.fmu --output-file d.csv`` runs it (touchdown ~ 226.5 s).
 
-End of the run: the communication step in which the stage touches down returns fmi2OK with the
-touchdown values (h = 0, v = the touchdown speed, ``touched_down`` true; ``touchdown_time`` is the
-located instant); the FMU then logs a one-line summary (touchdown speed and time) and the next
-``do_step`` returns fmi2Discard, after which fmi2GetBooleanStatus(fmi2Terminated) is true (the
-FMI 2.0 way for a slave to end the simulation; fmpy's ``simulate_fmu`` then stops and records the
-last point once more).  The summary and every error are also written to stderr: pythonfmu 0.7.0
+End of the run: the communication step in which the stage touches down ends there: it returns
+fmi2Discard with the touchdown values (h = 0, v = the touchdown speed, ``touched_down`` true,
+``touchdown_time`` the located instant), fmi2GetRealStatus(fmi2LastSuccessfulTime) gives that
+instant and fmi2GetBooleanStatus(fmi2Terminated) is true (the FMI 2.0 way for a slave to end the
+simulation inside a step; fmpy's ``simulate_fmu`` then records the last point at the touchdown
+time and stops), and the FMU logs a one-line summary (touchdown speed and time).  A host that
+steps on anyway gets fmi2Discard again.  The summary and every error are also written to stderr: pythonfmu 0.7.0
 passes log messages to the importer's logger only when it instantiated the FMU with
 loggingOn = true (``fmpy simulate --debug-logging``), errors included, so without this a user of
 the plain command would see nothing (with --debug-logging the line appears twice).
@@ -253,18 +254,39 @@ class DescentCosim(Fmi2Slave):
             fail_initialisation(self, msg)
         self._publish()
 
-    def _flag_parameter_error(self):
-        """Tell the FMU's binary (fmi/c/descent_shim.c) that the failure to come is a bad parameter:
-        it then returns fmi2Error instead of pythonfmu's fmi2Fatal.  (No shim, e.g. a plain
-        pythonfmu build: nothing to tell, the status stays fmi2Fatal.)"""
+    def _shim(self):
+        """The FMU's own binary (fmi/c/descent_shim.c) through ctypes, or None (e.g. a plain pythonfmu
+        build without it)."""
         import ctypes
 
         folder, ext = ("win64", ".dll") if sys.platform == "win32" else ("linux64", ".so")
         lib = os.path.join(os.path.dirname(self.resources or ""), "binaries", folder, "DescentCosim" + ext)
         try:
-            ctypes.CDLL(lib).descent_flag_parameter_error()
-        except (OSError, AttributeError):
+            return ctypes.CDLL(lib)
+        except OSError:
+            return None
+
+    def _flag_parameter_error(self):
+        """Tell the shim that the failure to come is a bad parameter: it then returns fmi2Error
+        instead of pythonfmu's fmi2Fatal.  (No shim: nothing to tell, the status stays fmi2Fatal.)"""
+        try:
+            self._shim().descent_flag_parameter_error()
+        except AttributeError:
             pass
+
+    def _tell_touchdown(self, t):
+        """Tell the shim that this do_step ended at the touchdown, t s: it returns fmi2Discard for
+        the step and then answers fmi2Terminated = true and fmi2LastSuccessfulTime = t, so that the
+        importer records the last point at the touchdown instant (module docstring).  (No shim:
+        the step returns fmi2OK and the next one fmi2Discard, as before.)"""
+        import ctypes
+
+        try:
+            f = self._shim().descent_touched_down
+        except AttributeError:
+            return
+        f.argtypes = [ctypes.c_double]
+        f(float(t))
 
     def _publish(self):
         m = self._master
@@ -345,6 +367,7 @@ class DescentCosim(Fmi2Slave):
         self._publish()
         if m.landed:
             self._log_summary()
+            self._tell_touchdown(m.touchdown[0])
         return True
 
     def terminate(self):

@@ -149,7 +149,8 @@ INFLOW = {"paper": 0, "momentum": 1, "johnson": 2, "castles_gray-calibrated": 3}
 ATMOSPHERE = {"thesis": 0, "isa": 1}
 PERFORMANCE_KEYS = ("thrust", "torque", "v_i", "U_P", "CdR", "lambda_axial", "stalled_fraction", "domega_dt")
 OBLIQUE_KEYS = ("thrust", "torque", "H", "side_force", "rolling_moment", "pitching_moment", "v_i", "U_P", "mu",
-                "profile_power", "domega_dt")  # ArObliqueOut's order (ar_oblique.h)
+                "profile_power", "domega_dt", "stalled_fraction", "CdR",
+                "lambda_axial")  # ArObliqueOut's order (ar_oblique.h)
 ATMOSPHERE_KEYS = ("rho", "temperature", "pressure", "mu", "speed_of_sound", "g")
 
 

@@ -242,19 +242,23 @@ extern double log(double);
 """
 
 
+def stall_prelude(b: SectionLoopBuilder) -> list[str]:
+    """The C lines that read the polar's critical angles (the stall block's a0, a1)."""
+    return [f"#define AR_N_STALL {int(b.polar.alpha_stall_deg.size)}",
+            "/* the polar's critical (stall) angles, deg, per log10 Re column (Polar.alpha_stall_deg): in the",
+            " * polar table after its (Cl, Cd) cells (expressions.polar_data), NaN outside, as casadi's read */",
+            "#define AR_READ_STALL(polar, idx) (((int)(idx)) >= 0 && ((int)(idx)) < AR_N_STALL ? "
+            "(polar)[AR_POLAR_STALL_OFFSET + (int)(idx)] : NAN)", ""]
+
+
 def write(directory, polar: Polar | None = None):
     """Write ar_sections.c / ar_sections.h into ``directory``."""
     from pathlib import Path
 
     b = SectionLoopBuilder(polar)
-    n_stall = int(b.polar.alpha_stall_deg.size)
     out = Path(directory)
     (out / "ar_sections.h").write_text(HEADER % {"args": _ARGS})
-    text = [PRELUDE, f"#define AR_N_STALL {n_stall}",
-            "/* the polar's critical (stall) angles, deg, per log10 Re column (Polar.alpha_stall_deg): in the",
-            " * polar table after its (Cl, Cd) cells (expressions.polar_data), NaN outside, as casadi's read */",
-            "#define AR_READ_STALL(polar, idx) (((int)(idx)) >= 0 && ((int)(idx)) < AR_N_STALL ? "
-            "(polar)[AR_POLAR_STALL_OFFSET + (int)(idx)] : NAN)", ""]
+    text = [PRELUDE] + stall_prelude(b)
     text += _loop("ar_sections_loads", "double *restrict dT, double *restrict dQ", _body(b, False))
     text += _loop("ar_sections_element", "double *restrict dT, double *restrict dQ, double *restrict stalled_dx",
                   _body(b, True))

@@ -79,7 +79,7 @@ import numpy as np
 from . import inflow
 from .backend import NUMPY
 from .johnson_oblique import johnson_oblique_induced_velocity
-from .rotor import Rotor, blade_element_loads
+from .rotor import Rotor, advance_ratio as axial_advance_ratio, blade_element_loads, drag_coefficient, stalled_span
 
 INFLOW_GRADIENTS = ("none", "drees")
 DEFAULT_N_PSI = 12
@@ -243,7 +243,9 @@ def oblique_performance(rotor: Rotor, V_c, V_h, omega, theta, rho, mu, weight_N,
     and the design arrays): thrust N, torque N m, H N (along +x, the signed V_h's axis), side_force N
     (+y), rolling_moment N m (about +x), pitching_moment N m (about +y), v_i m/s (mean induced
     velocity), U_P m/s (V_c - v_i), mu (signed advance ratio V_h / (omega R)), profile_power W,
-    domega_dt rad/s^2 (Q / I_rotor).
+    domega_dt rad/s^2 (Q / I_rotor), and the axial model's derived outputs in oblique flow: CdR and
+    lambda_axial from this thrust and U_P (eqs. 21, 22), stalled_fraction the stalled share of the
+    span (|alpha| > alpha_crit(Re), paper section 2.2) averaged over the azimuths.
 
     V_c m/s (> 0 descent), V_h m/s (in-plane air speed relative to the hub along +x, signed), omega
     rad/s, theta rad, rho kg/m^3, mu Pa s (viscosity), weight_N (the ``paper`` model's load),
@@ -278,7 +280,14 @@ def oblique_performance(rotor: Rotor, V_c, V_h, omega, theta, rho, mu, weight_N,
         out["thrust"][zero], out["torque"][zero] = axial[0], axial[1]
     out["v_i"] = vi
     out["U_P"] = b.v["V_c"] - vi
-    out["mu"] = advance_ratio(b.v["V_h"], b.v["omega"], np.broadcast_to(rotor.radius, shape).ravel())
+    R = np.broadcast_to(rotor.radius, shape).ravel()
+    out["mu"] = advance_ratio(b.v["V_h"], b.v["omega"], R)
+    # the axial model's derived outputs from the oblique thrust and U_P (eqs. 21, 22), and the stalled
+    # fraction of the span averaged over the azimuths (rotor.stalled_span at each element's alpha, Re)
+    out["CdR"] = drag_coefficient(out["thrust"], b.v["rho"], out["U_P"], b.area)
+    out["lambda_axial"] = axial_advance_ratio(out["U_P"], b.v["omega"], R)
+    stall = stalled_span(e["alpha"], rotor.polar.stall_angle_rad(e["Re"]), b.dx)
+    out["stalled_fraction"] = b.hub({"s": stall}, "s") / np.broadcast_to(rotor._span, shape).ravel()
     out["domega_dt"] = out["torque"] / np.broadcast_to(rotor.inertia, shape).ravel()
     return {k: a.reshape(shape) for k, a in out.items()}
 

@@ -134,8 +134,8 @@ class DescentModel:
 
     def oblique_columns(self, table):
         """The rotor columns of a table with horizontal motion in oblique flow: thrust, torque, v_i,
-        U_P, a_v, g_load, a_ang at each row's relative wind (the CdR, lambda_axial and
-        stalled_fraction columns stay those of the axial model at V_c = v)."""
+        U_P, CdR, lambda_axial, stalled_fraction (azimuth mean), a_v, g_load, a_ang at each row's
+        relative wind (:func:`~autorotation.physics.oblique.oblique_performance`)."""
         on = table["deployed"] > 0
         p = oblique_performance(self.rotor, table["v"], np.hypot(table["wind_u"] - table["v_x"],
                                                                  table["wind_v"] - table["v_y"]),
@@ -145,5 +145,8 @@ class DescentModel:
         T, Q = np.where(on, p["thrust"], 0.0), np.where(on, p["torque"], 0.0)
         a_v = vertical_acceleration(T, table["stage_drag"], self.mass_kg, table["g"])
         table.update(thrust=T, torque=Q, v_i=np.where(on, p["v_i"], 0.0), U_P=np.where(on, p["U_P"], table["v"]),
+                     CdR=np.where(on, p["CdR"], table["CdR"]), lambda_axial=np.where(on, p["lambda_axial"],
+                                                                                     table["lambda_axial"]),
+                     stalled_fraction=np.where(on, p["stalled_fraction"], table["stalled_fraction"]),
                      a_v=a_v, g_load=a_v / G0, a_ang=Q / self.rotor.inertia)
         return table

@@ -12,8 +12,8 @@
  * Oblique flow (VR 50-59): with a non-zero in-plane air velocity (V_h_x, V_h_y) relative to the hub the
  * loads are the oblique rotor's (ar_oblique.h: blade elements over n_psi azimuths, the torque averaged
  * over azimuth drives omega), with the in-plane hub force (H_x, H_y), the advance ratio and the hub
- * moments as outputs; CdR and lambda_axial from its thrust and U_P, stalled_fraction that of the
- * axial element at the same mean inflow (the azimuth sweep has no stall count).  (0, 0), the
+ * moments as outputs; CdR and lambda_axial from its thrust and U_P, stalled_fraction the stalled
+ * share of the span averaged over the azimuths.  (0, 0), the
  * default, is the axial path unchanged.  The dynamic inflow is axial only: with dynamic_inflow on, a
  * non-zero in-plane velocity is an input error.  No physics formula here: ar_model.h, ar_oblique.h. */
 #include "fmu_core.h"
@@ -180,13 +180,10 @@ static double rotor_height(FmuInstance *fi) {
 /* the oblique rotor at the current state and inputs (ar_rotor_oblique), into the outputs */
 static int oblique_outputs(FmuInstance *fi, char *err, size_t n_err) {
     ArObliqueOut o;
-    ArRotorOut ax;
     double F[2], M[2];
     if (ar_rotor_oblique(&fi->tables, &fi->work, &fi->rotor, (int)V(n_psi), gradient(fi), V(V_c), edgewise(fi),
                          V(omega), V(theta), V(rho), V(mu), V(weight), rotor_height(fi), &o) != AR_OK ||
-        ar_rotor_performance_at(&fi->tables, &fi->work, &fi->rotor, V(V_c), V(omega), V(theta), V(rho), V(mu),
-                                o.v_i, &ax) != AR_OK ||
-        ar_oblique_derived(&fi->work, &fi->rotor, &o, V(omega), V(rho), &ax.CdR, &ax.lambda_axial) != AR_OK) {
+        !(isfinite(o.CdR) && isfinite(o.lambda_axial) && isfinite(o.stalled_fraction))) {
         snprintf(err, n_err, "the oblique rotor model has no finite solution at omega = %g rad/s, V_h = %g m/s",
                  V(omega), edgewise(fi));
         return AR_ENUMERIC;
@@ -197,7 +194,7 @@ static int oblique_outputs(FmuInstance *fi, char *err, size_t n_err) {
         return AR_ENUMERIC;
     }
     V(thrust) = o.thrust; V(torque) = o.torque; V(domega_dt) = o.domega_dt; V(v_i) = o.v_i; V(U_P) = o.U_P;
-    V(CdR) = ax.CdR; V(lambda_axial) = ax.lambda_axial; V(stalled_fraction) = ax.stalled_fraction;
+    V(CdR) = o.CdR; V(lambda_axial) = o.lambda_axial; V(stalled_fraction) = o.stalled_fraction;
     V(H_x) = F[0]; V(H_y) = F[1]; V(advance_ratio) = fabs(o.mu); V(rolling_moment) = o.rolling_moment;
     V(hub_moment_x) = M[0]; V(hub_moment_y) = M[1];
     return AR_OK;
@@ -238,8 +235,9 @@ static int domega(FmuInstance *fi, double omega, double *rate, char *err, size_t
     }
     if (edgewise(fi) != 0.) { /* the azimuth-averaged torque of the oblique rotor */
         ArObliqueOut ob;
-        if (ar_rotor_oblique(&fi->tables, &fi->work, &fi->rotor, (int)V(n_psi), gradient(fi), V(V_c), edgewise(fi),
-                             omega, V(theta), V(rho), V(mu), V(weight), rotor_height(fi), &ob) != AR_OK ||
+        if (ar_rotor_oblique_forces_from(&fi->tables, &fi->work, &fi->rotor, (int)V(n_psi), gradient(fi), V(V_c),
+                                         edgewise(fi), omega, V(theta), V(rho), V(mu), V(weight), rotor_height(fi),
+                                         NULL, &ob) != AR_OK ||
             !isfinite(ob.domega_dt)) {
             snprintf(err, n_err, "the oblique rotor model has no finite solution at omega = %g rad/s; try a "
                      "smaller step", omega);

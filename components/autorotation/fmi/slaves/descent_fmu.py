@@ -102,6 +102,19 @@ def _parameter_names(message: str) -> str:
     return message
 
 
+def _shim(resources):
+    """The FMU's own binary (fmi/c/descent_shim.c) beside its resources folder, through ctypes, or
+    None (e.g. a plain pythonfmu build without it)."""
+    import ctypes
+
+    folder, ext = ("win64", ".dll") if sys.platform == "win32" else ("linux64", ".so")
+    lib = os.path.join(os.path.dirname(resources or ""), "binaries", folder, "DescentCosim" + ext)
+    try:
+        return ctypes.CDLL(lib)
+    except OSError:
+        return None
+
+
 def _stderr(message: str):
     """The line on stderr too (module docstring: pythonfmu drops log messages without loggingOn)."""
     try:
@@ -254,23 +267,11 @@ class DescentCosim(Fmi2Slave):
             fail_initialisation(self, msg)
         self._publish()
 
-    def _shim(self):
-        """The FMU's own binary (fmi/c/descent_shim.c) through ctypes, or None (e.g. a plain pythonfmu
-        build without it)."""
-        import ctypes
-
-        folder, ext = ("win64", ".dll") if sys.platform == "win32" else ("linux64", ".so")
-        lib = os.path.join(os.path.dirname(self.resources or ""), "binaries", folder, "DescentCosim" + ext)
-        try:
-            return ctypes.CDLL(lib)
-        except OSError:
-            return None
-
     def _flag_parameter_error(self):
         """Tell the shim that the failure to come is a bad parameter: it then returns fmi2Error
         instead of pythonfmu's fmi2Fatal.  (No shim: nothing to tell, the status stays fmi2Fatal.)"""
         try:
-            self._shim().descent_flag_parameter_error()
+            _shim(self.resources).descent_flag_parameter_error()
         except AttributeError:
             pass
 
@@ -282,7 +283,7 @@ class DescentCosim(Fmi2Slave):
         import ctypes
 
         try:
-            f = self._shim().descent_touched_down
+            f = _shim(self.resources).descent_touched_down
         except AttributeError:
             return
         f.argtypes = [ctypes.c_double]

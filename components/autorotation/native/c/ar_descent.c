@@ -57,12 +57,15 @@ static double rotor_height(const Model *m, double h) {
 
 /* DescentModel.oblique_loads: the rotor in oblique flow at the axial airflow y[1] and the in-plane air
  * velocity relative to the hub (rel_u, rel_v) m/s (ar_rotor_oblique, then the hub force in the fixed
- * frame, ar_oblique_frame); the one call site of the rotor in oblique flow */
+ * frame, ar_oblique_frame); the one call site of the rotor in oblique flow.  forces_only: no hub
+ * moments, profile power nor stalled fraction (the rates need none: ar_rotor_oblique_forces_from) */
 static int oblique_loads(Model *m, const double *y, double theta, const ArAtmosphereOut *a, double h,
-                         double rel_u, double rel_v, ArInflowGuess *guess, ArObliqueOut *o, double F[2]) {
+                         double rel_u, double rel_v, ArInflowGuess *guess, int forces_only, ArObliqueOut *o,
+                         double F[2]) {
     double M[2];
-    if (ar_rotor_oblique_from(m->t, m->wk, m->r, m->s->n_psi, m->s->gradient, y[1], hypot(rel_u, rel_v), y[2],
-                              theta, a->rho, a->mu, m->mass * a->g, rotor_height(m, h), guess, o) != AR_OK)
+    if ((forces_only ? ar_rotor_oblique_forces_from : ar_rotor_oblique_from)(
+            m->t, m->wk, m->r, m->s->n_psi, m->s->gradient, y[1], hypot(rel_u, rel_v), y[2], theta, a->rho, a->mu,
+            m->mass * a->g, rotor_height(m, h), guess, o) != AR_OK)
         return AR_ENUMERIC;
     ar_oblique_frame(m->wk, o, rel_u, rel_v, F, M);
     return AR_OK;
@@ -77,7 +80,7 @@ static void rates_3d(Model *m, const double *y, double h, const ArAtmosphereOut 
         m->failed = 1;
     f[2] = 0.;
     if (m->deployed) {
-        if (oblique_loads(m, y, m->theta, a, h, wu - y[IX + 2], wv - y[IX + 3], &m->guess, &o, F) != AR_OK)
+        if (oblique_loads(m, y, m->theta, a, h, wu - y[IX + 2], wv - y[IX + 3], &m->guess, 1, &o, F) != AR_OK)
             m->failed = 1;
         T = o.thrust;
         Q = o.torque;
@@ -551,7 +554,18 @@ static int output_row(Model *m, double t, const double *y, double theta, int dep
     ArRotorOut o;
     double h = y[0] > 0. ? y[0] : 0., drag, a_v, wu = 0., wv = 0.;
     if (air(m, h, &a) != AR_OK) return AR_ENUMERIC;
-    if (deployed) {
+    if (m->s->horizontal &&
+        ar_wind(m->wk, m->s->wind_kind, m->wind_p, m->s->wind_n, m->s->wind_table, h, &wu, &wv) != AR_OK)
+        return AR_ENUMERIC;
+    if (deployed && m->s->horizontal) { /* DescentModel.oblique_columns: the rotor in oblique flow */
+        ArObliqueOut ob;
+        double F[2];
+        if (oblique_loads(m, y, theta, &a, h, wu - y[IX + 2], wv - y[IX + 3], &m->oguess, 0, &ob, F) != AR_OK)
+            return AR_ENUMERIC;
+        o.thrust = ob.thrust; o.torque = ob.torque; o.v_i = ob.v_i; o.U_P = ob.U_P; o.CdR = ob.CdR;
+        o.lambda_axial = ob.lambda_axial; o.stalled_fraction = ob.stalled_fraction;
+        o.domega_dt = ar_rotor_spin_rate(m->wk, m->r, ob.torque);
+    } else if (deployed) {
         if (m->s->dynamic_inflow ? ar_rotor_performance_at(m->t, m->wk, m->r, y[1], y[2], theta, a.rho, a.mu,
                                                            y[3], &o) != AR_OK :
             ar_rotor_performance_from(m->t, m->wk, m->r, y[1], y[2], theta, a.rho, a.mu, m->mass * a.g,
@@ -567,19 +581,6 @@ static int output_row(Model *m, double t, const double *y, double theta, int dep
     row[6] = o.domega_dt; row[7] = o.thrust; row[8] = o.torque; row[9] = o.v_i; row[10] = o.U_P;
     row[11] = o.CdR; row[12] = o.lambda_axial; row[13] = o.stalled_fraction; row[14] = theta;
     row[15] = a.rho; row[16] = a.mu; row[17] = a.g; row[18] = drag; row[19] = deployed ? 1. : 0.;
-    if (m->s->horizontal) {
-        if (ar_wind(m->wk, m->s->wind_kind, m->wind_p, m->s->wind_n, m->s->wind_table, h, &wu, &wv) != AR_OK)
-            return AR_ENUMERIC;
-        if (deployed) { /* DescentModel.oblique_columns: the rotor in oblique flow */
-            ArObliqueOut ob;
-            double F[2];
-            if (oblique_loads(m, y, theta, &a, h, wu - y[IX + 2], wv - y[IX + 3], &m->oguess, &ob, F) != AR_OK)
-                return AR_ENUMERIC;
-            ar_body(m->wk, ob.thrust, a.rho, y[1], m->mass, a.g, m->s->drag_area, &drag, &a_v);
-            row[3] = a_v; row[4] = a_v / AR_G0; row[6] = ar_rotor_spin_rate(m->wk, m->r, ob.torque);
-            row[7] = ob.thrust; row[8] = ob.torque; row[9] = ob.v_i; row[10] = ob.U_P;
-        }
-    }
     row[20] = y[IX]; row[21] = y[IX + 1]; row[22] = y[IX + 2]; row[23] = y[IX + 3]; row[24] = wu; row[25] = wv;
     return AR_OK;
 }
@@ -742,7 +743,7 @@ static int table_row(Model *m, const Table *tb, int q, double t, const double *y
         double t1 = p1[0], t2 = p2[0], t3 = p3[0];
         if (p1[19] > 0. && p2[19] > 0. && p3[19] > 0. && p1[14] == row[14] && p2[14] == row[14]
             && p3[14] == row[14] && t3 < t2 && t2 < t1 && t1 < t) /* Lagrange, quadratic */
-            m->guess.v_i = p1[9] * (t - t2) * (t - t3) / ((t1 - t2) * (t1 - t3))
+            (m->s->horizontal ? &m->oguess : &m->guess)->v_i = p1[9] * (t - t2) * (t - t3) / ((t1 - t2) * (t1 - t3))
                          + p2[9] * (t - t1) * (t - t3) / ((t2 - t1) * (t2 - t3))
                          + p3[9] * (t - t1) * (t - t2) / ((t3 - t1) * (t3 - t2));
     }

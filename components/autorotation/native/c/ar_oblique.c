@@ -39,13 +39,17 @@ int ar_oblique_check(int n_psi, int gradient, double V_h, char *err, size_t n_er
 }
 
 /* the hub sums of one oblique sweep: mean over psi of the (pairwise) section sums, in ArObliqueOut's
- * order thrust, torque, H, side force, rolling, pitching moment and (index 6) the profile power */
-#define N_SUMS 7
+ * order thrust, torque, H, side force, rolling, pitching moment, (index 6) the profile power and
+ * (index 7) the stalled span */
+#define N_SUMS 8
+#define N_FORCES 4 /* thrust, torque, H, side force: what the descent's rates need */
 static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
-                 double V_h, double omega, double theta, double rho, double mu, double v_i, double hub[N_SUMS]) {
+                 double V_h, double omega, double theta, double rho, double mu, double v_i, int forces_only,
+                 double hub[N_SUMS]) {
     double el[N_SUMS][AR_MAX_SECTIONS] AR_ALIGNED, kx = 0., ky = 0., U_P0 = V_c - v_i;
     double sp[AR_MAX_AZIMUTHS], cp[AR_MAX_AZIMUTHS], wt[AR_MAX_AZIMUTHS];
     const int n = r->n_sections, per_call = AR_MAX_SECTIONS / r->n_sections;
+    const int n_sums = forces_only ? N_FORCES : N_SUMS;
     int k, m, sym, n_az = 0, first;
     ++wk->n_sweeps;
     if (gradient == AR_GRADIENT_DREES) {
@@ -74,13 +78,20 @@ static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int
      * then each azimuth's section sums in azimuth order */
     for (first = 0; first < n_az; first += per_call) {
         const int nk = n_az - first < per_call ? n_az - first : per_call;
-        ar_oblique_sections(nk, n, U_P0, v_i, omega, V_h, sp + first, cp + first, theta, rho, mu, r->nb,
-                            r->chord, r->dx, r->radius, kx, ky, r->root_cutout, t->polar, el[0], el[1], el[2],
-                            el[3], el[4], el[5], el[6]);
+        if (forces_only)
+            ar_oblique_sections_forces(nk, n, U_P0, v_i, omega, V_h, sp + first, cp + first, theta, rho, mu, r->nb,
+                                       r->chord, r->dx, r->radius, kx, ky, r->root_cutout, t->polar, el[0], el[1],
+                                       el[2], el[3]);
+        else
+            ar_oblique_sections(nk, n, U_P0, v_i, omega, V_h, sp + first, cp + first, theta, rho, mu, r->nb,
+                                r->chord, r->dx, r->radius, kx, ky, r->root_cutout, t->polar, el[0], el[1], el[2],
+                                el[3], el[4], el[5], el[6], el[7]);
         for (k = 0; k < nk; ++k)
-            for (m = 0; m < N_SUMS; ++m) hub[m] += wt[first + k] * ar_pairwise_sum(el[m] + k * n, n);
+            for (m = 0; m < n_sums; ++m)
+                if (!(sym && (m == 3 || m == 5))) hub[m] += wt[first + k] * ar_pairwise_sum(el[m] + k * n, n);
     }
     for (m = 0; m < N_SUMS; ++m) {
+        if (m >= n_sums) { hub[m] = NAN; continue; } /* not computed (forces_only) */
         hub[m] = (sym && (m == 3 || m == 5)) ? 0. : hub[m] / (double)n_psi;
         if (!isfinite(hub[m])) return AR_ENUMERIC;
     }
@@ -89,7 +100,7 @@ static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int
 
 typedef struct {
     const ArTables *t; ArWork *wk; const ArRotor *r;
-    int n_psi, gradient;
+    int n_psi, gradient, forces_only;
     double V_c, V_h, omega, theta, rho, mu, weight, kg;
     int failed;
     int swept;                 /* a residual has swept the blade: its v_i and hub sums below */
@@ -105,7 +116,7 @@ static double residual(void *ctx, double v_i) {
     double *out[1] = {&v};
     if (r->inflow != AR_INFLOW_PAPER) {
         if (sweep(p->t, p->wk, r, p->n_psi, p->gradient, p->V_c, p->V_h, p->omega, p->theta, p->rho, p->mu,
-                  v_i, hub) != AR_OK) { p->failed = 1; return NAN; }
+                  v_i, p->forces_only, hub) != AR_OK) { p->failed = 1; return NAN; }
         p->swept = 1;
         p->swept_v_i = v_i;
         memcpy(p->swept_hub, hub, sizeof hub);
@@ -153,6 +164,7 @@ static int finish(ArWork *wk, const ArRotor *r, double V_c, double V_h, double o
                   const double hub[N_SUMS], ArObliqueOut *o) {
     o->thrust = hub[0]; o->torque = hub[1]; o->H = hub[2]; o->side_force = hub[3];
     o->rolling_moment = hub[4]; o->pitching_moment = hub[5]; o->profile_power = hub[6];
+    o->stalled_fraction = hub[7] / (r->radius - r->root_cutout); /* as ar_model.c's performance */
     o->v_i = v_i;
     o->U_P = V_c - v_i;
     {
@@ -161,16 +173,29 @@ static int finish(ArWork *wk, const ArRotor *r, double V_c, double V_h, double o
         if (call(arx_oblique_mu, wk, in, 3, out, 1)) return AR_ENUMERIC;
     }
     o->domega_dt = ar_rotor_spin_rate(wk, r, o->torque);
+    o->CdR = o->lambda_axial = NAN; /* derived(), once the thrust is final */
     return isfinite(o->domega_dt) ? AR_OK : AR_ENUMERIC;
+}
+
+/* CdR and lambda_axial of a finished result (ar_oblique_derived) */
+static int derived(ArWork *wk, const ArRotor *r, double omega, double rho, ArObliqueOut *o) {
+    return ar_oblique_derived(wk, r, o, omega, rho, &o->CdR, &o->lambda_axial);
+}
+
+static int oblique_at(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
+                      double V_h, double omega, double theta, double rho, double mu, double v_i, int forces_only,
+                      ArObliqueOut *o) {
+    double hub[N_SUMS];
+    int s = sweep(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, v_i, forces_only, hub);
+    if (s != AR_OK) return s;
+    s = finish(wk, r, V_c, V_h, omega, v_i, hub, o);
+    return s != AR_OK ? s : derived(wk, r, omega, rho, o);
 }
 
 int ar_rotor_oblique_at(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
                         double V_h, double omega, double theta, double rho, double mu, double v_i,
                         ArObliqueOut *o) {
-    double hub[N_SUMS];
-    int s = sweep(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, v_i, hub);
-    if (s != AR_OK) return s;
-    return finish(wk, r, V_c, V_h, omega, v_i, hub, o);
+    return oblique_at(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, v_i, 0, o);
 }
 
 int ar_rotor_oblique(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
@@ -180,9 +205,9 @@ int ar_rotor_oblique(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi,
                                  NULL, o);
 }
 
-int ar_rotor_oblique_from(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
-                          double V_h, double omega, double theta, double rho, double mu, double weight,
-                          double height, ArInflowGuess *guess, ArObliqueOut *o) {
+static int oblique_from(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
+                        double V_h, double omega, double theta, double rho, double mu, double weight,
+                        double height, ArInflowGuess *guess, int forces_only, ArObliqueOut *o) {
     double v_i;
     int s;
     if (ar_oblique_check(n_psi, gradient, V_h, NULL, 0) != AR_OK) return AR_EINPUT;
@@ -190,15 +215,15 @@ int ar_rotor_oblique_from(const ArTables *t, ArWork *wk, const ArRotor *r, int n
         ArRotorOut ax;
         s = ar_rotor_performance_from(t, wk, r, V_c, omega, theta, rho, mu, weight, height, guess, &ax);
         if (s != AR_OK) return s;
-        s = ar_rotor_oblique_at(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, ax.v_i, o);
+        s = oblique_at(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, ax.v_i, forces_only, o);
         if (s != AR_OK) return s;
         o->thrust = ax.thrust; o->torque = ax.torque; o->domega_dt = ax.domega_dt;
-        return AR_OK;
+        return derived(wk, r, omega, rho, o);
     }
     {
         Oblique p;
         memset(&p, 0, sizeof p);
-        p.t = t; p.wk = wk; p.r = r; p.n_psi = n_psi; p.gradient = gradient;
+        p.t = t; p.wk = wk; p.r = r; p.n_psi = n_psi; p.gradient = gradient; p.forces_only = forces_only;
         p.V_c = V_c; p.V_h = V_h; p.omega = omega; p.theta = theta; p.rho = rho; p.mu = mu; p.weight = weight;
         p.kg = ar_rotor_ground_factor(wk, r, height);
         if (!isfinite(p.kg)) return AR_ENUMERIC;
@@ -206,9 +231,24 @@ int ar_rotor_oblique_from(const ArTables *t, ArWork *wk, const ArRotor *r, int n
         if (s != AR_OK) return s;
         /* the root is, as a rule, the last point a residual swept (the secant returns its last
          * iterate): that sweep's sums are the loads at the root, the same bits, no further sweep */
-        if (p.swept && p.swept_v_i == v_i) return finish(wk, r, V_c, V_h, omega, v_i, p.swept_hub, o);
+        if (p.swept && p.swept_v_i == v_i) {
+            s = finish(wk, r, V_c, V_h, omega, v_i, p.swept_hub, o);
+            return s != AR_OK ? s : derived(wk, r, omega, rho, o);
+        }
     }
-    return ar_rotor_oblique_at(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, v_i, o);
+    return oblique_at(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, v_i, forces_only, o);
+}
+
+int ar_rotor_oblique_from(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
+                          double V_h, double omega, double theta, double rho, double mu, double weight,
+                          double height, ArInflowGuess *guess, ArObliqueOut *o) {
+    return oblique_from(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, weight, height, guess, 0, o);
+}
+
+int ar_rotor_oblique_forces_from(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient,
+                                 double V_c, double V_h, double omega, double theta, double rho, double mu,
+                                 double weight, double height, ArInflowGuess *guess, ArObliqueOut *o) {
+    return oblique_from(t, wk, r, n_psi, gradient, V_c, V_h, omega, theta, rho, mu, weight, height, guess, 1, o);
 }
 
 void ar_oblique_frame(ArWork *wk, const ArObliqueOut *o, double V_x, double V_y, double F[2], double M[2]) {

@@ -21,11 +21,13 @@
 extern "C" {
 #endif
 
+/* oblique_performance's outputs (N, N m, m/s, W, rad/s^2; CdR and lambda_axial from this thrust and U_P,
+ * stalled_fraction the azimuth mean of the stalled span over R - r_root) */
 typedef struct {
     double thrust, torque, H, side_force, rolling_moment, pitching_moment, v_i, U_P, mu, profile_power,
-        domega_dt;
+        domega_dt, stalled_fraction, CdR, lambda_axial;
 } ArObliqueOut;
-#define AR_OBLIQUE_N_OUT 11
+#define AR_OBLIQUE_N_OUT 14
 
 /* check the oblique options and input: n_psi in [1, AR_MAX_AZIMUTHS], gradient AR_GRADIENT_NONE or
  * AR_GRADIENT_DREES, V_h finite; AR_EINPUT with a message naming it */
@@ -42,6 +44,13 @@ int ar_rotor_oblique(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi,
 int ar_rotor_oblique_from(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
                           double V_h, double omega, double theta, double rho, double mu, double weight,
                           double height, ArInflowGuess *guess, ArObliqueOut *out);
+
+/* ar_rotor_oblique_from for thrust, torque, H and side force (and v_i, U_P, mu, domega_dt, CdR,
+ * lambda_axial) alone: the moments, the profile power and the stalled fraction are not computed (NAN);
+ * the same bits for what it gives (the descent's rates need no more) */
+int ar_rotor_oblique_forces_from(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient,
+                                 double V_c, double V_h, double omega, double theta, double rho, double mu,
+                                 double weight, double height, ArInflowGuess *guess, ArObliqueOut *out);
 
 /* the same at a given mean induced velocity v_i (no inflow solve, no axial dispatch) */
 int ar_rotor_oblique_at(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,

@@ -11,7 +11,10 @@ GEO = RotorGeometry.create(3, 1.0, 0.1, 0.1, 20)
 ARGS = dict(omega=60.0, theta=math.radians(-3.0), rho=1.2, mu=1.8e-5, weight_N=300.0)
 CASES = [("paper", {}), ("momentum", {}), ("momentum", dict(tip_loss=True)), ("johnson", {}),
          ("johnson", dict(tip_loss=True, induced_power_factor=1.15)), ("momentum", dict(ground_effect=True)),
-         ("paper", dict(ground_effect=True))]
+         ("paper", dict(ground_effect=True)),
+         # the blade tip loss (issue 19) in oblique flow: the axial model's weights at every azimuth
+         ("paper", dict(blade_tip_loss="wheatley")), ("momentum", dict(blade_tip_loss=0.9)),
+         ("johnson", dict(blade_tip_loss=0.93, tip_loss=True))]
 
 
 def _rotor(model, opts):
@@ -77,15 +80,83 @@ def test_azimuth_convergence():
         assert errs[2] <= errs[0] and errs[2] < 1e-3 * abs(res[64]["thrust"]), key
 
 
-def test_energy_balance():
-    """Q omega = T U_P + H V_h - P_profile (uniform inflow: the element forces' power balance)."""
-    r = _rotor("momentum", {})
+@pytest.mark.parametrize("opts", [{}, dict(blade_tip_loss=0.93)])
+def test_energy_balance(opts):
+    """Q omega = T U_P + H V_h - P_profile (uniform inflow: the element forces' power balance; with
+    the blade tip loss every element's forces and its profile power carry the same weight)."""
+    r = _rotor("momentum", opts)
     for V_h in (2.0, 8.0, 15.0):
         p = oblique.oblique_performance(r, 7.0, V_h, **ARGS)
         lhs = p["torque"] * ARGS["omega"]
         rhs = p["thrust"] * p["U_P"] + p["H"] * V_h - p["profile_power"]
         assert abs(lhs - rhs) < 1e-9 * (abs(p["thrust"] * p["U_P"]) + p["profile_power"])
         assert abs(p["rolling_moment"]) > 1e-3 and p["profile_power"] > 0.0
+
+
+# the blade tip loss ends the blade's load at an element boundary: B R = r_root + 18 dx of GEO (dx = 0.045 m)
+B_EDGE = 0.1 + 18 * 0.045
+HUB = ("thrust", "torque", "H", "rolling_moment", "profile_power")
+
+
+@pytest.mark.parametrize("V_h", [4.0, 12.0])
+def test_blade_tip_loss_in_oblique_flow_is_the_blade_cut_at_BR(V_h):
+    """At a given mean inflow the blade tip loss with B R on an element boundary is the rotor whose
+    blades end at B R (the same sections inboard, the same azimuths) to rounding, at mu > 0; a B
+    between two boundaries weights the one cut element, so every hub load is linear in B there and
+    lies between those of the two boundaries."""
+    v_i, om = 1.5, ARGS["omega"]
+    args = (7.0, V_h, om, ARGS["theta"], ARGS["rho"], ARGS["mu"], ARGS["weight_N"])
+    full = oblique.oblique_performance(_rotor("momentum", {}), *args, v_i=v_i)
+    tip = oblique.oblique_performance(_rotor("momentum", dict(blade_tip_loss=B_EDGE)), *args, v_i=v_i)
+    cut = oblique.oblique_performance(Rotor(RotorGeometry.create(3, B_EDGE, 0.1, 0.1, 18), "momentum"), *args,
+                                      v_i=v_i)
+    assert abs(full["mu"]) > 0.06
+    for key in HUB:
+        assert _close(tip[key], cut[key], 1e-12), key
+        assert abs(full[key] - tip[key]) > 1e-3 * abs(full[key]), key  # the two tip elements carry load
+    assert 0.0 < tip["thrust"] < full["thrust"]
+    lo, hi = B_EDGE, B_EDGE + 0.045  # the element [B_EDGE, B_EDGE + dx] (R = 1 m)
+    at = lambda B: oblique.oblique_performance(_rotor("momentum", dict(blade_tip_loss=B)), *args, v_i=v_i)
+    p_lo, p_hi = at(lo), at(hi)
+    for f in (0.25, 0.6):
+        p = at(lo + f * (hi - lo))
+        for key in HUB:
+            assert _close(p[key], p_lo[key] + f * (p_hi[key] - p_lo[key]), 1e-11), key
+            assert min(p_lo[key], p_hi[key]) <= p[key] <= max(p_lo[key], p_hi[key]), key
+
+
+# (geometry, V_c, V_h, omega, theta, weight, sign of the tip's thrust): the GEO rotor at ARGS, whose tip
+# lifts; the GA design near its autorotation balance at mu ~ 0.07, whose tip sections at theta = -2.8 deg
+# meet the air at a negative angle of attack and push down (there the tip loss raises the thrust)
+TIP_STATES = [(GEO, 8.0, 6.0, ARGS["omega"], ARGS["theta"], ARGS["weight_N"], 1.0),
+              (RotorGeometry.create(4, 1.9213, 0.0926, 0.1, 20), 7.5, 10.0, 76.4, math.radians(-2.8123), 700.0, -1.0)]
+
+
+@pytest.mark.parametrize("model,state", [("momentum", 0), ("johnson", 0),   # the paper inflow's v_i at the GEO
+                                         ("paper", 1), ("momentum", 1), ("johnson", 1)])  # state: T < 0
+def test_blade_tip_loss_with_the_solved_oblique_inflow(model, state):
+    """Wheatley's B in oblique flow with the model's own inflow: the thrust changes by minus the load
+    of the dropped tip (at the no-tip-loss v_i), which the momentum balance then partly undoes (a
+    lower thrust, a lower v_i, a larger U_P: the change keeps its sign and shrinks); the paper
+    inflow (v_h from the weight) keeps v_i.  B = 1 is no tip loss (to the rounding of the outermost
+    weight, (R - x + dx/2)/dx = 1 - 2e-16)."""
+    geo, V_c, V_h, om, th, W, tip_sign = TIP_STATES[state]
+    args = (V_c, V_h, om, th, ARGS["rho"], ARGS["mu"], W)
+    none = oblique.oblique_performance(Rotor(geo, model), *args)
+    one = oblique.oblique_performance(Rotor(geo, model, blade_tip_loss=1.0), *args)
+    for key in none:
+        assert _close(none[key], one[key], 1e-14), key
+    wheatley = Rotor(geo, model, blade_tip_loss="wheatley")
+    wh = oblique.oblique_performance(wheatley, *args)
+    fixed = oblique.oblique_performance(wheatley, *args, v_i=none["v_i"])
+    assert abs(none["mu"]) > 0.06
+    dT_fixed, dT = fixed["thrust"] - none["thrust"], wh["thrust"] - none["thrust"]
+    assert np.sign(dT_fixed) == -tip_sign and abs(dT_fixed) > 1e-3 * abs(none["thrust"])
+    if model == "paper":
+        assert wh["v_i"] == none["v_i"] and wh["thrust"] == fixed["thrust"]
+    else:
+        assert np.sign(dT) == np.sign(dT_fixed) and 0.1 * abs(dT_fixed) < abs(dT) < abs(dT_fixed)
+        assert np.sign(wh["v_i"] - none["v_i"]) == np.sign(dT)
 
 
 def test_edgewise_flow_in_autorotation_raises_thrust_and_drags_along_the_wind():
@@ -184,7 +255,10 @@ def _kernel():
 
 @pytest.mark.parametrize("model,opts", [("paper", {}), ("momentum", {}), ("momentum", dict(tip_loss=True)),
                                         ("johnson", dict(induced_power_factor=1.15)),
-                                        ("momentum", dict(ground_effect=True))])
+                                        ("momentum", dict(ground_effect=True)),
+                                        ("paper", dict(blade_tip_loss="wheatley")),
+                                        ("momentum", dict(blade_tip_loss=0.9, tip_loss=True)),
+                                        ("johnson", dict(blade_tip_loss=0.93))])
 @pytest.mark.parametrize("gradient", [None, "drees"])
 def test_compiled_kernel_equals_numpy(model, opts, gradient):
     k = _kernel()
@@ -222,10 +296,14 @@ def _fmu(fmi, **pars):
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
-@pytest.mark.parametrize("inflow,gradient", [("paper", "none"), ("momentum", "drees"), ("johnson", "none")])
-def test_rotor_fmu_in_oblique_flow_equals_the_core(fmi, inflow, gradient):
-    r = _rotor(inflow, {})
-    fmu = _fmu(fmi, inflow=inflow, inflow_gradient=gradient, n_psi=12, omega0=60.0)
+@pytest.mark.parametrize("inflow,gradient,B", [("paper", "none", None), ("momentum", "drees", None),
+                                               ("johnson", "none", None), ("momentum", "none", 0.93),
+                                               ("paper", "drees", 0.95)])
+def test_rotor_fmu_in_oblique_flow_equals_the_core(fmi, inflow, gradient, B):
+    """The rotor FMU's oblique outputs are the core's, with and without the blade tip loss (B)."""
+    r = _rotor(inflow, {} if B is None else dict(blade_tip_loss=B))
+    fmu = _fmu(fmi, inflow=inflow, inflow_gradient=gradient, n_psi=12, omega0=60.0,
+               **({} if B is None else dict(blade_tip_loss=B)))
     try:
         fmu.init(deployed=True)
         for V_x, V_y, V_c in ((0.0, 0.0, 7.0), (4.0, -3.0, 7.0), (-8.0, 0.0, 9.0), (0.0, 12.0, 6.0)):
@@ -283,13 +361,12 @@ def test_rotor_fmu_rejects_bad_oblique_parameters(fmi, parameter, value):
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
-@pytest.mark.parametrize("option", [{"dynamic_inflow": True}, {"blade_tip_loss": 0.97}])
-def test_rotor_fmu_axial_only_options_refuse_an_in_plane_flow(fmi, option):
-    """The dynamic inflow and the blade tip loss are axial only: an in-plane velocity is a
-    Discard (or Error) naming it, not a silently axial answer."""
+def test_rotor_fmu_dynamic_inflow_refuses_an_in_plane_flow(fmi):
+    """The dynamic inflow is axial only: an in-plane velocity is a Discard (or Error) naming it,
+    not a silently axial answer."""
     from conftest import DISCARD, ERROR
 
-    fmu = _fmu(fmi, omega0=50.0, **option)
+    fmu = _fmu(fmi, omega0=50.0, dynamic_inflow=True)
     try:
         fmu.init(deployed=True)
         fmu.set(V_h_x=3.0)
@@ -331,11 +408,16 @@ def test_rotor_at_rest_in_oblique_flow_is_finite():
         assert all(np.all(np.isfinite(v)) for v in out.values()), model
 
 
-@pytest.mark.parametrize("option", [{"dynamic_inflow": True}, {"blade_tip_loss": 0.97}])
-def test_scenario_refuses_axial_only_options_in_a_wind(option):
+def test_scenario_refuses_the_dynamic_inflow_in_a_wind_but_takes_the_blade_tip_loss():
     from autorotation.physics.wind import WindProfile
     from autorotation.simulation.descent import Scenario
 
-    Scenario(**option).validate()   # still air: fine
-    with pytest.raises(ValueError, match=next(iter(option))):
-        Scenario(wind=WindProfile("constant", 5.0), **option).validate()
+    wind = WindProfile("constant", 5.0)
+    Scenario(dynamic_inflow=True).validate()   # still air: fine
+    with pytest.raises(ValueError, match="dynamic_inflow"):
+        Scenario(wind=wind, dynamic_inflow=True).validate()
+    for B in (0.97, "wheatley"):   # the oblique rotor has the blade tip loss
+        Scenario(wind=wind, blade_tip_loss=B).validate()
+        Scenario(vx0_m_s=3.0, blade_tip_loss=B).validate()
+    with pytest.raises(ValueError, match="blade_tip_loss"):   # bad values still refused
+        Scenario(wind=wind, blade_tip_loss=0.3).validate()

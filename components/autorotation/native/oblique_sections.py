@@ -8,12 +8,18 @@ emitted operation by operation in casadi's order (:func:`.sections.emit`):
    -> (alpha, Re)
 2. the polar cell, the eight corner reads and the bilinear (Cl, Cd) of :mod:`.sections`
 3. loads: (U_P0, v_i, omega, V_h, sin psi, cos psi, rho, N_b, c, x, dx, R, k_x, k_y, Cl, Cd)
-   -> (dT, dQ, dH, dY, dM_roll, dM_pitch, dP0)
+   -> (dT, dQ, dH, dY, dM_roll, dM_pitch, dP0); in ``ar_oblique_sections_tip`` also the element's
+   blade tip-loss weight w (``oblique_element_loads(..., tip_weight=w)``,
+   :func:`autorotation.physics.rotor.blade_tip_weights`), so the weighted loads are numpy's
+   expressions in numpy's order
 
 ``ar_oblique_sections(n_az, n, ...)`` evaluates n_az azimuths of one sweep in one loop over the
 n_az n elements (entry k n + j: azimuth k, section j), so that the vector lanes stay full (n = 20
 sections alone leave 4 of every 20 elements to the scalar remainder of an 8-lane loop), and
-writes the seven per-element arrays; the glue (ar_oblique.c) sums each azimuth's sections (numpy's
+writes the seven per-element arrays; ``ar_oblique_sections_tip`` is the same loop with the blade tip
+loss, ``tip_w`` the n sections' weights (the rotor's, from the generated ``arx_blade_tip_weight``:
+``ar_rotor_blade_tip_weight``), and the rotor without tip loss keeps the loop without the weight
+(its bits and its cost unchanged: casadi folds the dQ / x of dH and dY only there); the glue (ar_oblique.c) sums each azimuth's sections (numpy's
 pairwise summation) and averages over the azimuths.  n_az n must not exceed AR_MAX_SECTIONS.
 """
 from __future__ import annotations
@@ -29,10 +35,13 @@ SCALARS = ("U_P0", "v_i", "omega", "V_h", "sin_psi", "cos_psi", "theta", "rho", 
            "dx", "R", "k_x", "k_y")
 PER_AZIMUTH = ("sin_psi", "cos_psi")  # arrays of n_az values: the azimuths of one call
 OUTPUTS = ("dT", "dQ", "dH", "dY", "dM_roll", "dM_pitch", "dP0")
-_ARGS = ("int n_az, int n, " + ", ".join(f"const double *restrict {n}" if n in PER_AZIMUTH else f"double {n}"
-                                       for n in SCALARS)
-         + ", double root_cutout, const double *restrict polar, "
-         + ", ".join(f"double *restrict {n}" for n in OUTPUTS))
+
+
+def _args(tip: bool) -> str:
+    return ("int n_az, int n, " + ", ".join(f"const double *restrict {n}" if n in PER_AZIMUTH else f"double {n}"
+                                           for n in SCALARS)
+            + ", double root_cutout, " + ("const double *restrict tip_w, " if tip else "")
+            + "const double *restrict polar, " + ", ".join(f"double *restrict {n}" for n in OUTPUTS))
 
 
 class ObliqueLoopBuilder:
@@ -43,7 +52,7 @@ class ObliqueLoopBuilder:
 
         self.ca = ca
         self.axial = SectionLoopBuilder(polar)   # the polar cell and bilinear blocks
-        self.s = {n: ca.SX.sym(n) for n in SCALARS + ("x",)}
+        self.s = {n: ca.SX.sym(n) for n in SCALARS + ("x", "w")}
         self.cl, self.cd = ca.SX.sym("cl"), ca.SX.sym("cd")
         captured = {}
 
@@ -52,10 +61,13 @@ class ObliqueLoopBuilder:
             return self.cl, self.cd
 
         s = self.s
-        self.e = _oblique.oblique_element_loads(
+        element = lambda w: _oblique.oblique_element_loads(
             s["U_P0"], s["v_i"], s["omega"], s["V_h"], s["sin_psi"], s["cos_psi"], s["theta"], s["rho"],
-            s["mu"], s["nb"], s["chord"], s["x"], s["dx"], s["R"], s["k_x"], s["k_y"], polar_fn, CASADI)
+            s["mu"], s["nb"], s["chord"], s["x"], s["dx"], s["R"], s["k_x"], s["k_y"], polar_fn, CASADI,
+            tip_weight=w)
+        self.e = element(None)
         self.alpha, self.Re = captured["alpha"], captured["Re"]
+        self.e_tip = element(s["w"])   # the blade tip loss: the same kinematics, the loads times w
 
     KIN = ("U_P0", "v_i", "omega", "V_h", "sin_psi", "cos_psi", "theta", "rho", "mu", "chord", "x", "R",
            "k_x", "k_y")
@@ -65,14 +77,17 @@ class ObliqueLoopBuilder:
     def kinematics(self):
         return self.ca.Function("okin", [self.s[n] for n in self.KIN], [self.alpha, self.Re])
 
-    def loads(self):
-        return self.ca.Function("oloads", [self.s[n] for n in self.LOADS] + [self.cl, self.cd],
-                                [self.e[k] for k in OUTPUTS])
+    def loads(self, tip: bool = False):
+        """(LOADS..., [w,] Cl, Cd) -> OUTPUTS; ``tip``: with the blade tip-loss weight w."""
+        e = self.e_tip if tip else self.e
+        return self.ca.Function("oloads", [self.s[n] for n in self.LOADS + (("w",) if tip else ())]
+                                + [self.cl, self.cd], [e[k] for k in OUTPUTS])
 
-    def body(self) -> list[str]:
-        """The loop body for entry i = k n + j (azimuth k, section j) of one call."""
+    def body(self, tip: bool = False) -> list[str]:
+        """The loop body for entry i = k n + j (azimuth k, section j) of one call (``tip``: with the
+        blade tip-loss weights ws[i])."""
         a = self.axial
-        per_entry = {"sin_psi": "sp[i]", "cos_psi": "cp[i]"}
+        per_entry = {"sin_psi": "sp[i]", "cos_psi": "cp[i]", "w": "ws[i]"}
         body = ["const double x = xs[i];", "double alpha, Re, base, fx, fy, jr, cl, cd, g[8];"]
         body += emit(self.kinematics(), [per_entry.get(n, n) for n in self.KIN], ["alpha", "Re"], "k")
         body += emit(a.cell(), ["alpha", "Re"], ["base", "fx", "fy", "jr"], "p")
@@ -80,8 +95,8 @@ class ObliqueLoopBuilder:
             for c, off in enumerate(offs):
                 body.append(f"g[{4 * k + c}] = AR_READ(polar, base + {_c_float(off)}, AR_POLAR_SIZE);")
         body += emit(a.bilinear(), [f"g[{i}]" for i in range(8)] + ["fx", "fy"], ["cl", "cd"], "b")
-        body += emit(self.loads(), [per_entry.get(n, n) for n in self.LOADS] + ["cl", "cd"],
-                     [f"{o}[i]" for o in OUTPUTS], "l")
+        body += emit(self.loads(tip), [per_entry.get(n, n) for n in self.LOADS + (("w",) if tip else ())]
+                     + ["cl", "cd"], [f"{o}[i]" for o in OUTPUTS], "l")
         return body
 
 
@@ -94,6 +109,8 @@ HEADER = """\
 #ifndef AR_OBLIQUE_SECTIONS_H
 #define AR_OBLIQUE_SECTIONS_H
 void ar_oblique_sections(%(args)s);
+/* the same with the blade tip loss: section j's loads times its weight tip_w[j] (n values) */
+void ar_oblique_sections_tip(%(args_tip)s);
 #endif
 """
 
@@ -112,19 +129,23 @@ def write(directory, polar: Polar | None = None):
     """Write ar_oblique_sections.c / .h into ``directory``."""
     b = ObliqueLoopBuilder(polar)
     out = Path(directory)
-    (out / "ar_oblique_sections.h").write_text(HEADER % {"args": _ARGS})
+    (out / "ar_oblique_sections.h").write_text(HEADER % {"args": _args(False), "args_tip": _args(True)})
     prelude = PRELUDE.replace('#include "ar_sections.h"', '#include "ar_oblique_sections.h"').replace(
         "(see ar_sections.h)", "(see ar_oblique_sections.h)") + ALIGNED
-    spread = ["    /* each element's azimuth and RotorGeometry.x_m, the section mid-point r_root + (j + 1/2) dx */",
-              "    double sp[AR_MAX_SECTIONS] AR_ALIGNED, cp[AR_MAX_SECTIONS] AR_ALIGNED, xs[AR_MAX_SECTIONS] AR_ALIGNED;",
-              "    int i, j, k;",
-              "    for (k = 0; k < n_az; ++k)",
-              "        for (j = 0; j < n; ++j) {",
-              "            sp[k * n + j] = sin_psi[k];",
-              "            cp[k * n + j] = cos_psi[k];",
-              "            xs[k * n + j] = root_cutout + ((double)j + 0.5) * dx;",
-              "        }"]
-    text = [prelude, f"void ar_oblique_sections({_ARGS}) {{"] + spread + [
-        "    AR_SIMD", "    for (i = 0; i < n_az * n; ++i) {"] + ["        " + line for line in b.body()] + [
-        "    }", "}", ""]
+    text = [prelude]
+    for name, tip in (("ar_oblique_sections", False), ("ar_oblique_sections_tip", True)):
+        spread = ["    /* each element's azimuth and RotorGeometry.x_m, the section mid-point r_root + (j + 1/2) dx"
+                  + (", and its blade tip-loss weight" if tip else "") + " */",
+                  "    double sp[AR_MAX_SECTIONS] AR_ALIGNED, cp[AR_MAX_SECTIONS] AR_ALIGNED, xs[AR_MAX_SECTIONS] AR_ALIGNED"
+                  + (", ws[AR_MAX_SECTIONS] AR_ALIGNED;" if tip else ";"),
+                  "    int i, j, k;",
+                  "    for (k = 0; k < n_az; ++k)",
+                  "        for (j = 0; j < n; ++j) {",
+                  "            sp[k * n + j] = sin_psi[k];",
+                  "            cp[k * n + j] = cos_psi[k];",
+                  "            xs[k * n + j] = root_cutout + ((double)j + 0.5) * dx;"]
+        spread += ["            ws[k * n + j] = tip_w[j];"] if tip else []
+        text += [f"void {name}({_args(tip)}) {{"] + spread + ["        }", "    AR_SIMD",
+                                                             "    for (i = 0; i < n_az * n; ++i) {"] + [
+            "        " + line for line in b.body(tip)] + ["    }", "}", ""]
     (out / "ar_oblique_sections.c").write_text("\n".join(text))

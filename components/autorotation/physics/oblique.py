@@ -67,6 +67,17 @@ Options carried over from the axial rotor unchanged (evaluated with the mean U_P
 the tip-loss area fraction and the ground-effect factor (Cheeseman-Bennett's axial value: its
 forward-flight reduction is not modelled).
 
+The blade tip loss (``Rotor(blade_tip_loss=B)``) acts on the blade exactly as in the axial rotor:
+every element's load (lift and profile drag: dT, dQ and so dH, dY, the moments, and dP0) times the
+axial rotor's weight, the fraction of the element inboard of B R (:func:`.rotor.blade_tip_weights`),
+the same at every azimuth, since the weights do not depend on the flow (:func:`oblique_element_loads`
+``tip_weight``).  B is the tip-loss factor of the classical forward-flight rotor theories (J. B.
+Wheatley, NACA Report 487, 1934, an analysis of the autogiro rotor compared with its forward-flight
+measurements; Gessow & Myers, *Aerodynamics of the Helicopter*, 1952), which integrate the blade
+lift to B R at every azimuth.  Assumed: B independent of azimuth and advance ratio (Prandtl's F at
+the local inflow angle would vary around the disk); a Prandtl B = 1 - sqrt(2 C_T)/N_b is a fixed
+number given by the user, as in axial flow.  The energy balance holds with the weighted loads.
+
 At V_h = 0 every output equals :meth:`.rotor.Rotor.loads` / ``performance``: :func:`oblique_loads`
 then returns the axial model's own result (the tests also check the oblique solver there).
 """
@@ -129,19 +140,22 @@ def drees_coefficients(U_P, V_h, omega, radius_m, xp=NUMPY):
 
 
 def oblique_element_loads(U_P0, v_i, omega, V_h, sin_psi, cos_psi, theta, rho, mu, nb, chord, x, dx,
-                          radius_m, k_x, k_y, polar_fn, xp=NUMPY):
+                          radius_m, k_x, k_y, polar_fn, xp=NUMPY, tip_weight=None):
     """One blade element at azimuth psi in oblique flow (module docstring): the axial element
     (:func:`.rotor.blade_element_loads`) at U_P = U_P0 - v_i (k_x cos psi + k_y sin psi) x / R
     (U_P0 = V_c - v_i) and U_T = omega x + V_h sin psi.  Returns its dict (dT N, dQ N m, ...) plus
     U_P and the contributions dH, dY (N), dM_roll, dM_pitch (N m) to the hub loads and dP0 (W) to the
-    profile power (the element's drag times |U|); all broadcast."""
+    profile power (the element's drag times |U|); all broadcast.  ``tip_weight`` (None: 1): the blade
+    tip loss, the loaded fraction of the element (:func:`.rotor.blade_tip_weights`, the same at every
+    azimuth), multiplying dT and dQ as in the axial element, hence dH, dY and the moments, and dP0."""
     U_P = U_P0 - v_i * (k_x * cos_psi + k_y * sin_psi) * (x / radius_m)
-    e = blade_element_loads(U_P, omega + V_h * sin_psi / x, theta, rho, mu, nb, chord, x, dx, polar_fn, xp)
+    e = blade_element_loads(U_P, omega + V_h * sin_psi / x, theta, rho, mu, nb, chord, x, dx, polar_fn, xp,
+                            tip_weight)
     F_t = e["dQ"] / x
     U = xp.sqrt(U_P * U_P + e["U_T"] * e["U_T"])
+    dP0 = (0.5 * nb) * rho * chord * dx * e["cd"] * U * U * U  # drag x |U|, W
     e.update(U_P=U_P, dH=-F_t * sin_psi, dY=F_t * cos_psi, dM_roll=e["dT"] * x * sin_psi,
-             dM_pitch=-e["dT"] * x * cos_psi,
-             dP0=(0.5 * nb) * rho * chord * dx * e["cd"] * U * U * U)  # drag x |U|, W
+             dM_pitch=-e["dT"] * x * cos_psi, dP0=dP0 if tip_weight is None else dP0 * tip_weight)
     return e
 
 
@@ -184,6 +198,8 @@ class _Batch:
         self.R = geo(rotor.radius[..., None], 1)
         self.area = np.broadcast_to(rotor.disk_area, shape).ravel()
         self.tip = None if rotor._tip_radius is None else geo(rotor._tip_radius, 1)[:, 0, :]
+        # the blade tip loss: the axial rotor's per-section weights, the same at every azimuth
+        self.tip_w = None if rotor.tip_weights is None else geo(rotor.tip_weights, n_sec)
         psi = azimuths(n_psi)
         self.sin, self.cos = np.sin(psi)[None, :, None], np.cos(psi)[None, :, None]
 
@@ -199,7 +215,8 @@ class _Batch:
             kx = ky = 0.0
         return oblique_element_loads(U_P0, vi, om, V_h, self.sin, self.cos, c("theta"), c("rho"), c("mu"),
                                      self.nb[idx], self.chord[idx], self.x[idx], self.dx[idx], self.R[idx],
-                                     kx, ky, self.rotor._polar_fn)
+                                     kx, ky, self.rotor._polar_fn,
+                                     tip_weight=None if self.tip_w is None else self.tip_w[idx])
 
     @staticmethod
     def hub(e, key):

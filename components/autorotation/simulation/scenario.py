@@ -105,9 +105,6 @@ class Scenario:
         if self.horizontal and self.dynamic_inflow:
             raise ValueError("dynamic_inflow is not available with horizontal motion (wind): the oblique rotor "
                              "has a quasi-steady inflow only")
-        if self.horizontal and self.blade_tip_loss not in (None, False):
-            raise ValueError("blade_tip_loss is not available with horizontal motion (wind) yet: the oblique "
-                             "rotor's azimuth sweep has no blade tip loss")
         for name in ("h0_m", "v0_m_s", "t_deploy_s", "flare_theta_rad", "temperature_offset_K",
                      "mass_factor", "vx0_m_s", "vy0_m_s"):
             if not np.isfinite(getattr(self, name)):

@@ -14,8 +14,10 @@
  * over azimuth drives omega), with the in-plane hub force (H_x, H_y), the advance ratio and the hub
  * moments as outputs; CdR and lambda_axial from its thrust and U_P, stalled_fraction that of the
  * axial element at the same mean inflow (the azimuth sweep has no stall count).  (0, 0), the
- * default, is the axial path unchanged.  The dynamic inflow is axial only: with dynamic_inflow on, a
- * non-zero in-plane velocity is an input error.  No physics formula here: ar_model.h, ar_oblique.h. */
+ * default, is the axial path unchanged.  The blade tip loss (blade_tip_loss = B < 1) acts in oblique
+ * flow as in axial flow (the oblique sweep weights the elements, ar_oblique.c).  The dynamic inflow is
+ * axial only: with dynamic_inflow on, a non-zero in-plane velocity is an input error.  No physics
+ * formula here: ar_model.h, ar_oblique.h. */
 #include "fmu_core.h"
 #include "fmu_model.h"
 #include "ar_oblique.h"
@@ -157,11 +159,6 @@ static int check_inputs(FmuInstance *fi, char *err, size_t n_err) {
     if (V(dynamic_inflow) != 0 && edgewise(fi) != 0.) {
         snprintf(err, n_err, "inputs V_h_x, V_h_y = (%g, %g) m/s: the dynamic inflow is axial only (set them "
                  "to 0 or dynamic_inflow to false)", V(V_h_x), V(V_h_y));
-        return AR_EINPUT;
-    }
-    if (V(blade_tip_loss) != 1. && edgewise(fi) != 0.) {
-        snprintf(err, n_err, "inputs V_h_x, V_h_y = (%g, %g) m/s: the blade tip loss is axial only so far (set "
-                 "them to 0 or blade_tip_loss to 1)", V(V_h_x), V(V_h_y));
         return AR_EINPUT;
     }
     if (fi->rotor.ground_effect && !isfinite(V(h))) {

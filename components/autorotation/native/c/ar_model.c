@@ -221,6 +221,10 @@ int ar_rotor_set_blade_tip_loss(ArRotor *r, ArWork *wk, double B, char *err, siz
     return AR_OK;
 }
 
+double ar_rotor_blade_tip_weight(const ArRotor *r, int j) {
+    return j < r->tip_n_full ? 1.0 : j == r->tip_n_full ? r->tip_w_partial : 0.0;
+}
+
 int ar_rotor_thrust_torque(const ArTables *t, ArWork *wk, const ArRotor *r, double U_P, double omega,
                            double theta, double rho, double mu, double *T, double *Q, double *stalled) {
     double dT[AR_MAX_SECTIONS], dQ[AR_MAX_SECTIONS], st[AR_MAX_SECTIONS], alpha, Re, x;
@@ -252,7 +256,7 @@ int ar_rotor_thrust_torque(const ArTables *t, ArWork *wk, const ArRotor *r, doub
     }
     if (r->tip_n_full < r->n_sections) { /* blade tip loss: blade_element_loads' tip_weight */
         for (j = r->tip_n_full; j < r->n_sections; ++j) {
-            double w = j == r->tip_n_full ? r->tip_w_partial : 0.0;
+            double w = ar_rotor_blade_tip_weight(r, j);
             dT[j] *= w; dQ[j] *= w;
         }
     }

@@ -94,6 +94,10 @@ int ar_rotor_set_options(ArRotor *r, int tip_loss, double kappa, int ground_effe
  * generated arx_blade_tip_weight; AR_EINPUT with a message if B is out of range */
 int ar_rotor_set_blade_tip_loss(ArRotor *r, ArWork *wk, double B, char *err, size_t n_err);
 
+/* the blade tip-loss weight of section j (blade_element_loads' tip_weight) as set by
+ * ar_rotor_set_blade_tip_loss: 1 for j < tip_n_full, tip_w_partial for j == tip_n_full, else 0 */
+double ar_rotor_blade_tip_weight(const ArRotor *r, int j);
+
 /* Every inflow function below takes `height`, the rotor's height above the ground in m (the
  * ground-effect option; NAN, or the option off: out of ground effect). */
 

@@ -44,10 +44,12 @@ int ar_oblique_check(int n_psi, int gradient, double V_h, char *err, size_t n_er
 static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int gradient, double V_c,
                  double V_h, double omega, double theta, double rho, double mu, double v_i, double hub[N_SUMS]) {
     double el[N_SUMS][AR_MAX_SECTIONS] AR_ALIGNED, kx = 0., ky = 0., U_P0 = V_c - v_i;
-    double sp[AR_MAX_AZIMUTHS], cp[AR_MAX_AZIMUTHS], wt[AR_MAX_AZIMUTHS];
-    const int n = r->n_sections, per_call = AR_MAX_SECTIONS / r->n_sections;
-    int k, m, sym, n_az = 0, first;
+    double sp[AR_MAX_AZIMUTHS], cp[AR_MAX_AZIMUTHS], wt[AR_MAX_AZIMUTHS], tip_w[AR_MAX_SECTIONS];
+    const int n = r->n_sections, per_call = AR_MAX_SECTIONS / r->n_sections, tip = r->tip_n_full < n;
+    int j, k, m, sym, n_az = 0, first;
     ++wk->n_sweeps;
+    /* the blade tip loss: the sections' weights, the same at every azimuth */
+    for (j = 0; tip && j < n; ++j) tip_w[j] = ar_rotor_blade_tip_weight(r, j);
     if (gradient == AR_GRADIENT_DREES) {
         const double *in[4] = {&U_P0, &V_h, &omega, &r->radius};
         double *out[2] = {&kx, &ky};
@@ -74,9 +76,14 @@ static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int
      * then each azimuth's section sums in azimuth order */
     for (first = 0; first < n_az; first += per_call) {
         const int nk = n_az - first < per_call ? n_az - first : per_call;
-        ar_oblique_sections(nk, n, U_P0, v_i, omega, V_h, sp + first, cp + first, theta, rho, mu, r->nb,
-                            r->chord, r->dx, r->radius, kx, ky, r->root_cutout, t->polar, el[0], el[1], el[2],
-                            el[3], el[4], el[5], el[6]);
+        if (tip)
+            ar_oblique_sections_tip(nk, n, U_P0, v_i, omega, V_h, sp + first, cp + first, theta, rho, mu, r->nb,
+                                    r->chord, r->dx, r->radius, kx, ky, r->root_cutout, tip_w, t->polar, el[0],
+                                    el[1], el[2], el[3], el[4], el[5], el[6]);
+        else
+            ar_oblique_sections(nk, n, U_P0, v_i, omega, V_h, sp + first, cp + first, theta, rho, mu, r->nb,
+                                r->chord, r->dx, r->radius, kx, ky, r->root_cutout, t->polar, el[0], el[1], el[2],
+                                el[3], el[4], el[5], el[6]);
         for (k = 0; k < nk; ++k)
             for (m = 0; m < N_SUMS; ++m) hub[m] += wt[first + k] * ar_pairwise_sum(el[m] + k * n, n);
     }

@@ -1,6 +1,6 @@
 """Cost of one oblique-flow rotor evaluation against the axial one, side by side in one process.
 
-    python build_tools/benchmark_oblique.py [--repeat 5] [--points 2000]
+    python build_tools/benchmark_oblique.py [--repeat 5] [--points 2000] [--blade-tip-loss B|wheatley]
 
 At the GA-like design's terminal state (4 blades, R 1.9213 m, c 0.0926 m, 20 sections, theta
 -2.8123 deg, V_c 8 m/s, omega 45 rad/s, weight 700 N) with an in-plane air speed of 5 m/s:
@@ -11,7 +11,8 @@ At the GA-like design's terminal state (4 blades, R 1.9213 m, c 0.0926 m, 20 sec
 * numpy (one call per point, Python overhead included): ``Rotor.performance`` against
   ``oblique.oblique_performance``.
 
-Best of ``--repeat`` wall times; prints the machine (nproc, load average, CPU model) and a markdown
+``--blade-tip-loss``: the same with the blade tip loss on (both rotors; run it beside a run without
+to see its cost).  Best of ``--repeat`` wall times; prints the machine (nproc, load average, CPU model) and a markdown
 table with the ratios oblique / axial.
 """
 from __future__ import annotations
@@ -57,16 +58,18 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--points", type=int, default=2000)
+    ap.add_argument("--blade-tip-loss", default=None, metavar="B|wheatley",
+                    type=lambda v: v if v == "wheatley" else float(v))
     args = ap.parse_args(argv)
     k = library.load()
     n = args.points
     rng = np.random.default_rng(1)
     V_c = STATE["V_c"] * (1 + 0.01 * rng.standard_normal(n))   # distinct points (no caching anywhere)
     s = STATE
-    print(machine())
+    print(machine() + f", blade_tip_loss {args.blade_tip_loss}")
     rows = ["| inflow | evaluation | per point | ratio to axial | sweeps per point |", "| --- | --- | ---: | ---: | ---: |"]
     for inflow in ("paper", "momentum", "johnson"):
-        r = k.rotor(*DESIGN, inflow=inflow)
+        r = k.rotor(*DESIGN, inflow=inflow, blade_tip_loss=args.blade_tip_loss)
         k.take_sweeps()
         t_ax = best(lambda: k.rotor_performance(r, V_c, s["omega"], s["theta"], s["rho"], s["mu"], s["weight"]),
                     args.repeat) / n
@@ -100,7 +103,7 @@ def main(argv=None):
             sw = k.take_sweeps() / (n * args.repeat)
             rows.append(f"| {inflow} | C oblique n_psi={n_psi} uniform, warm-started | {t * 1e6:.2f} us | "
                         f"{t / t_ax_w:.1f} | {sw:.1f} |")
-        rotor = Rotor(RotorGeometry.create(*DESIGN), inflow)
+        rotor = Rotor(RotorGeometry.create(*DESIGN), inflow, blade_tip_loss=args.blade_tip_loss)
         m = 20
         t_np_ax = best(lambda: [rotor.performance(v, s["omega"], s["theta"], s["rho"], s["mu"], s["weight"])
                                 for v in V_c[:m]], max(1, args.repeat // 2)) / m

@@ -24,6 +24,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -391,3 +392,23 @@ def test_scalar_rotor_entry_point_equals_the_array_one():
     arr = k.rotor_performance(r, 8.48, 79.2, -0.049, 1.29, 1.72e-5, 360.0)
     from autorotation.native.library import PERFORMANCE_KEYS
     assert one == tuple(float(arr[key]) for key in PERFORMANCE_KEYS)
+
+
+def test_blade_tip_loss_in_a_wind_equals_numpy():
+    """The blade tip loss with the rotor in oblique flow (issue 20): the 3-D descent in a constant
+    8 m/s west wind with Wheatley's B, compiled (rtol 1e-9) and numpy (LSODA, rtol 1e-6; 2 azimuths
+    and an 800 m drop keep it a few seconds), agree to 2e-5, while the tip loss moves the same
+    figures by 100x that (omega at touchdown +4 %, touchdown time +0.4 %, drift -0.25 %)."""
+    from autorotation.physics.wind import WindProfile
+
+    keys = ("touchdown_speed_m_s", "touchdown_time_s", "omega_touchdown_rad_s", "landing_x_m", "drift_m")
+    base = Scenario(wind=WindProfile("constant", 8.0, 270.0), n_psi=2, h0_m=800.0)
+    run = lambda sc, backend, rtol: simulate_descent(Design(), sc, rtol=rtol, backend=backend, output_dt=1.0).summary
+    tip = replace(base, blade_tip_loss="wheatley")
+    fast, ref = run(tip, "native", 1e-9), run(tip, "numpy", 1e-6)
+    none = run(base, "native", 1e-9)
+    assert fast["n_rhs_evaluations"] != ref["n_rhs_evaluations"]   # really two paths
+    for k in keys:
+        assert fast[k] == pytest.approx(ref[k], rel=2e-5), k
+        assert abs(fast[k] - none[k]) > 2e-3 * abs(none[k]), k
+    assert fast["landing_x_m"] > 0 and abs(fast["landing_y_m"]) < 1e-6 * fast["landing_x_m"]   # downwind, east

@@ -289,3 +289,17 @@ def test_csv_ends_at_the_located_touchdown(capsys, tmp_path):
     data = np.genfromtxt(path, delimiter=",", names=True)
     assert data["t"][-1] == pytest.approx(s["touchdown_time_s"], abs=1e-6)
     assert data["h"][-1] == 0.0 and data["h"][-2] > 0.0 and data["t"][-2] < data["t"][-1]
+
+
+def test_blade_tip_loss_in_a_wind(capsys):
+    """--blade-tip-loss with --wind runs the oblique rotor with the tip loss (it was refused before):
+    the stage lands downwind, and not where it lands without the tip loss; a bad B still names the flag."""
+    base = ["descent", "--h0", "800", "--wind", "8@270", "--json"]
+    code, out, _ = run(capsys, *base, "--blade-tip-loss", "wheatley")
+    assert code == 0
+    tip = json.loads(out)
+    code, out, _ = run(capsys, *base)
+    none = json.loads(out)
+    assert tip["landing_x_m"] > 0 and abs(tip["landing_y_m"]) < 1e-6 * tip["landing_x_m"]
+    assert abs(tip["omega_touchdown_rad_s"] - none["omega_touchdown_rad_s"]) > 0.01 * none["omega_touchdown_rad_s"]
+    one_line_error(*run(capsys, *base, "--blade-tip-loss", "0.3")[::2], "--blade-tip-loss", "0.3")

@@ -234,12 +234,14 @@ def test_bad_gradient():
         oblique.oblique_loads(_rotor("paper", {}), 7.0, 3.0, inflow_gradient="pitt", **ARGS)
 
 
-def test_batch_of_designs_broadcasts():
+@pytest.mark.parametrize("opts", [{}, dict(blade_tip_loss="wheatley")])   # wheatley: one B per design
+def test_batch_of_designs_broadcasts(opts):
     geo = RotorGeometry.create([2, 3, 4], [0.8, 1.0, 1.2], [0.08, 0.1, 0.12], 0.1, 20)
-    r = Rotor(geo, "momentum")
+    r = Rotor(geo, "momentum", **opts)
     T, Q, H, v, M = oblique.oblique_loads(r, 7.0, np.array([0.0, 4.0, 8.0]), **ARGS)
     for k in range(3):
-        rk = Rotor(RotorGeometry.create([2, 3, 4][k], [0.8, 1.0, 1.2][k], [0.08, 0.1, 0.12][k], 0.1, 20), "momentum")
+        rk = Rotor(RotorGeometry.create([2, 3, 4][k], [0.8, 1.0, 1.2][k], [0.08, 0.1, 0.12][k], 0.1, 20), "momentum",
+                   **opts)
         Tk, Qk, Hk, vk, Mk = oblique.oblique_loads(rk, 7.0, [0.0, 4.0, 8.0][k], **ARGS)
         assert _close(T[k], Tk, 1e-10) and _close(H[k], Hk, 1e-10) and _close(v[k], vk, 1e-10)
 

@@ -47,11 +47,13 @@ static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int
                  double V_h, double omega, double theta, double rho, double mu, double v_i, int forces_only,
                  double hub[N_SUMS]) {
     double el[N_SUMS][AR_MAX_SECTIONS] AR_ALIGNED, kx = 0., ky = 0., U_P0 = V_c - v_i;
-    double sp[AR_MAX_AZIMUTHS], cp[AR_MAX_AZIMUTHS], wt[AR_MAX_AZIMUTHS];
-    const int n = r->n_sections, per_call = AR_MAX_SECTIONS / r->n_sections;
+    double sp[AR_MAX_AZIMUTHS], cp[AR_MAX_AZIMUTHS], wt[AR_MAX_AZIMUTHS], tip_w[AR_MAX_SECTIONS];
+    const int n = r->n_sections, per_call = AR_MAX_SECTIONS / r->n_sections, tip = r->tip_n_full < n;
     const int n_sums = forces_only ? N_FORCES : N_SUMS;
-    int k, m, sym, n_az = 0, first;
+    int j, k, m, sym, n_az = 0, first;
     ++wk->n_sweeps;
+    /* the blade tip loss: the sections' weights, the same at every azimuth */
+    for (j = 0; tip && j < n; ++j) tip_w[j] = ar_rotor_blade_tip_weight(r, j);
     if (gradient == AR_GRADIENT_DREES) {
         const double *in[4] = {&U_P0, &V_h, &omega, &r->radius};
         double *out[2] = {&kx, &ky};
@@ -78,10 +80,18 @@ static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int
      * then each azimuth's section sums in azimuth order */
     for (first = 0; first < n_az; first += per_call) {
         const int nk = n_az - first < per_call ? n_az - first : per_call;
-        if (forces_only)
+        if (forces_only && tip)
+            ar_oblique_sections_forces_tip(nk, n, U_P0, v_i, omega, V_h, sp + first, cp + first, theta, rho, mu,
+                                           r->nb, r->chord, r->dx, r->radius, kx, ky, r->root_cutout, tip_w, t->polar,
+                                           el[0], el[1], el[2], el[3]);
+        else if (forces_only)
             ar_oblique_sections_forces(nk, n, U_P0, v_i, omega, V_h, sp + first, cp + first, theta, rho, mu, r->nb,
                                        r->chord, r->dx, r->radius, kx, ky, r->root_cutout, t->polar, el[0], el[1],
                                        el[2], el[3]);
+        else if (tip)
+            ar_oblique_sections_tip(nk, n, U_P0, v_i, omega, V_h, sp + first, cp + first, theta, rho, mu, r->nb,
+                                    r->chord, r->dx, r->radius, kx, ky, r->root_cutout, tip_w, t->polar, el[0],
+                                    el[1], el[2], el[3], el[4], el[5], el[6], el[7]);
         else
             ar_oblique_sections(nk, n, U_P0, v_i, omega, V_h, sp + first, cp + first, theta, rho, mu, r->nb,
                                 r->chord, r->dx, r->radius, kx, ky, r->root_cutout, t->polar, el[0], el[1], el[2],

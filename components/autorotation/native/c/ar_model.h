@@ -49,6 +49,10 @@ typedef struct {
     int reference_sections; /* 1: the sweeps call casadi's per-element functions (arx_element,
                                arx_element_loads) instead of the vectorisable section loop of
                                ar_sections.c (the tests compare the two) */
+    /* the oblique sweep's azimuths (ar_oblique.c), kept for the n_psi and symmetry they were made
+       for (az_n_psi 0: none yet): sin, cos and weight of the az_n swept ones */
+    int az_n_psi, az_sym, az_n;
+    double az_sin[AR_MAX_AZIMUTHS], az_cos[AR_MAX_AZIMUTHS], az_w[AR_MAX_AZIMUTHS];
 } ArWork;
 
 int ar_work_init(ArWork *wk);

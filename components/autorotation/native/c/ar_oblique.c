@@ -47,7 +47,8 @@ static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int
                  double V_h, double omega, double theta, double rho, double mu, double v_i, int forces_only,
                  double hub[N_SUMS]) {
     double el[N_SUMS][AR_MAX_SECTIONS] AR_ALIGNED, kx = 0., ky = 0., U_P0 = V_c - v_i;
-    double sp[AR_MAX_AZIMUTHS], cp[AR_MAX_AZIMUTHS], wt[AR_MAX_AZIMUTHS], tip_w[AR_MAX_SECTIONS];
+    const double *sp, *cp, *wt;
+    double tip_w[AR_MAX_SECTIONS];
     const int n = r->n_sections, per_call = AR_MAX_SECTIONS / r->n_sections, tip = r->tip_n_full < n;
     const int n_sums = forces_only ? N_FORCES : N_SUMS;
     int j, k, m, sym, n_az = 0, first;
@@ -63,18 +64,27 @@ static int sweep(const ArTables *t, ArWork *wk, const ArRotor *r, int n_psi, int
      * on an even grid each such pair is swept once, weight 2 (self-paired psi = pi/2, 3 pi/2: 1), and
      * its side force and pitching moment, which cancel, are 0 */
     sym = gradient == AR_GRADIENT_NONE && n_psi % 2 == 0;
-    for (k = 0; k < n_psi; ++k) {
-        int partner = k < n_psi / 2 ? n_psi / 2 - 1 - k : 3 * n_psi / 2 - 1 - k;
-        /* oblique.azimuths: psi_k = 2 pi (k + 1/2) / n_psi */
-        double psi = 2.0 * M_PI * ((double)k + 0.5) / (double)n_psi, w = 1.0;
-        if (sym) {
-            if (partner < k) continue;
-            w = partner > k ? 2.0 : 1.0;
+    if (wk->az_n_psi != n_psi || wk->az_sym != sym) { /* the swept azimuths, once per n_psi */
+        for (k = 0; k < n_psi; ++k) {
+            int partner = k < n_psi / 2 ? n_psi / 2 - 1 - k : 3 * n_psi / 2 - 1 - k;
+            /* oblique.azimuths: psi_k = 2 pi (k + 1/2) / n_psi */
+            double psi = 2.0 * M_PI * ((double)k + 0.5) / (double)n_psi, w = 1.0;
+            if (sym) {
+                if (partner < k) continue;
+                w = partner > k ? 2.0 : 1.0;
+            }
+            wk->az_sin[n_az] = sin(psi);
+            wk->az_cos[n_az] = cos(psi);
+            wk->az_w[n_az++] = w;
         }
-        sp[n_az] = sin(psi);
-        cp[n_az] = cos(psi);
-        wt[n_az++] = w;
+        wk->az_n_psi = n_psi;
+        wk->az_sym = sym;
+        wk->az_n = n_az;
     }
+    n_az = wk->az_n;
+    sp = wk->az_sin;
+    cp = wk->az_cos;
+    wt = wk->az_w;
     for (m = 0; m < N_SUMS; ++m) hub[m] = 0.;
     /* the swept azimuths per_call at a time in one loop over their elements (full vector lanes),
      * then each azimuth's section sums in azimuth order */

@@ -130,6 +130,7 @@ class Atmosphere:
         self._n = n
         # columns: rho, T (pressure, mu, a derived from them, so every model is self-consistent)
         self._table = np.column_stack([rho, T])
+        self._rho, self._T = self._table[:, 0].copy(), self._table[:, 1].copy()  # contiguous: 1-D gathers
         self._rows = self._table.tolist()
 
     def _lookup(self, h_m, check: bool = True):
@@ -146,14 +147,19 @@ class Atmosphere:
                 )
         u = self.grid_position(h)
         i = np.minimum(np.maximum(u.astype(np.intp), 0), self._n - 2)  # cheaper than np.clip
-        w = (u - i)[..., None]
-        row = self._table[i] * (1.0 - w) + self._table[i + 1] * w
-        return row[..., 0], row[..., 1]
+        w = u - i
+        w1 = 1.0 - w   # per column (1-D gathers: 4x faster than the rows of the (n, 2) table)
+        return self._rho[i] * w1 + self._rho[i + 1] * w, self._T[i] * w1 + self._T[i + 1] * w
 
     def grid_position(self, h_m):
         """Position of h on the sampling grid in grid steps, u = (h - h_min)/dh: rho and T are
         linear between rows floor(u) and floor(u) + 1 (the generated C uses the same u)."""
         return (h_m - self._h0) * self._inv_dh
+
+    def grid_height(self, u):
+        """The height in m at grid position u (the inverse of :meth:`grid_position`): at integer u
+        the grid's rows, where rho(h) and T(h) change slope (an integrator may stop there)."""
+        return self._h0 + np.asarray(u, dtype=float) / self._inv_dh
 
     @property
     def table(self) -> np.ndarray:

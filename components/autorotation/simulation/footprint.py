@@ -206,8 +206,14 @@ def parachute_footprint(drag_area_m2: float, mass_kg: float, samples: dict, base
     models = tuple(dict.fromkeys(str(m) for m in samples["atmosphere"]))
     index = np.array([models.index(str(m)) for m in samples["atmosphere"]])
 
+    east, north = wind_components(1.0, d)   # per unit speed: the wind's components are linear in it
+    last = {}
+
     def wind_uv(h, idx):
-        return wind_components(power_law(h, w[idx], 10.0, a[idx]), d[idx])
+        if last.get("idx") is not idx:   # the same working set as the last call: its samples' data
+            last.update(idx=idx, w=w[idx], a=a[idx], east=east[idx], north=north[idx])
+        speed = power_law(h, last["w"], 10.0, last["a"])
+        return speed * last["east"], speed * last["north"]
 
     st = base.stage
     return simulate_parachute_batch(drag_area_m2, mass_kg * samples["mass_factor"], wind_uv, base.h0_m, base.v0_m_s,

@@ -22,37 +22,45 @@ import numpy as np
 from ..physics.atmosphere import get_atmosphere, gravity, temperature_offset
 from ..physics.body import horizontal_acceleration, stage_drag, vertical_acceleration
 from ..physics.parachute import canopy_acceleration
-from .batch_ode import integrate_independent
+from .batch_ode import integrate_independent, integrate_rosenbrock
 
 __all__ = ["simulate_parachute_batch", "simulate_parachute", "OPENING_S"]
 
 OPENING_S = 5.0  # s after the deployment integrated in time, before the height takes over (v may be 0)
 
 
-def _air(models, atmosphere_index, h, dT):
-    """(rho, g) at heights h (arrays) for each sample's atmosphere model (index into models), on an
-    ISA+dT day (atmosphere.temperature_offset)."""
+def _groups(models, index):
+    """[(Atmosphere, slice)]: the samples of each model, ``index`` (the samples' model indices into
+    models) sorted ascending, so that every model's samples are one contiguous slice."""
+    b = np.searchsorted(index, np.arange(len(models) + 1))
+    return [(get_atmosphere(name), slice(b[k], b[k + 1])) for k, name in enumerate(models) if b[k + 1] > b[k]]
+
+
+def _air(groups, h, dT):
+    """(rho, g) at heights h (arrays) for each sample's atmosphere model (groups: :func:`_groups`),
+    on an ISA+dT day (atmosphere.temperature_offset)."""
     h = np.maximum(h, 0.0)
+    if len(groups) == 1:
+        r, T = groups[0][0].rho_temperature(h, check=False)
+        return temperature_offset(r, T, dT)[0], gravity(h)
     rho = np.empty_like(h)
-    g = np.empty_like(h)
-    for k, name in enumerate(models):
-        sel = atmosphere_index == k
-        if sel.any():
-            r, T = get_atmosphere(name).rho_temperature(h[sel], check=False)
-            rho[sel], _ = temperature_offset(r, T, dT[sel])
-            g[sel] = gravity(h[sel])
-    return rho, g
+    for atm, sl in groups:
+        r, T = atm.rho_temperature(h[sl], check=False)
+        rho[sl], _ = temperature_offset(r, T, dT[sl])
+    return rho, gravity(h)
 
 
 def simulate_parachute_batch(drag_area_m2, mass_kg, wind_uv, h0_m=3000.0, v0_m_s=0.0, t_deploy_s=3.09,
                              stage_drag_area_m2=0.0, stage_crossflow_area_m2=0.0, vx0_m_s=0.0, vy0_m_s=0.0,
                              atmosphere=("thesis",), atmosphere_index=0, temperature_offset_K=0.0,
-                             rtol=1e-7) -> dict:
+                             rtol=1e-7, stats=None) -> dict:
     """N parachute descents at once (module docstring); every argument broadcasts to (N,).
 
     drag_area_m2: the canopy's C_D S (m^2); mass_kg: everything under it (kg); wind_uv(h, idx) ->
-    (wind_u, wind_v) in m/s at heights h (m) for the samples idx (indices into N); atmosphere: the
-    model names, atmosphere_index the model of each sample; temperature_offset_K: ISA+dT.
+    (wind_u, wind_v) in m/s at heights h (m) for the samples idx (indices into N; the same array
+    object for as long as the working set does not change); atmosphere: the model names,
+    atmosphere_index the model of each sample; temperature_offset_K: ISA+dT.  stats: a dict that
+    receives each phase's iteration and step counts (:mod:`.batch_ode`).
     Returns dict of (N,) arrays: landing_x_m, landing_y_m, drift_m, touchdown_time_s,
     touchdown_speed_m_s (vertical), touchdown_horizontal_speed_m_s, deploy_height_m, deploy_speed_m_s.
     """
@@ -61,76 +69,102 @@ def simulate_parachute_batch(drag_area_m2, mass_kg, wind_uv, h0_m=3000.0, v0_m_s
     arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float)) for a in (
         drag_area_m2, mass_kg, h0_m, v0_m_s, t_deploy_s, stage_drag_area_m2, stage_crossflow_area_m2, vx0_m_s,
         vy0_m_s, atmosphere_index, temperature_offset_K)))
-    cds, m, h0, v0, tdep, cda, cna, vx0, vy0, ai, dT = (np.array(a, dtype=float) for a in arrs)
+    if np.any(~np.isfinite(arrs[0])) or np.any(arrs[0] <= 0) or np.any(arrs[1] <= 0) or np.any(arrs[2] <= 0):
+        raise ValueError("drag_area_m2, mass_kg and h0_m must be finite and > 0")
+    if np.any((arrs[9] < 0) | (arrs[9] >= len(atmosphere)) | (arrs[9] != np.floor(arrs[9]))):
+        raise ValueError(f"atmosphere_index must index the {len(atmosphere)} atmosphere model(s) given")
+    order = np.argsort(arrs[9], kind="stable")   # the samples sorted by atmosphere model (:func:`_groups`)
+    cds, m, h0, v0, tdep, cda, cna, vx0, vy0, ai, dT = (np.array(a, dtype=float)[order] for a in arrs)
     ai = ai.astype(int)
     n = cds.size
-    if np.any(~np.isfinite(cds)) or np.any(cds <= 0) or np.any(m <= 0) or np.any(h0 <= 0):
-        raise ValueError("drag_area_m2, mass_kg and h0_m must be finite and > 0")
-    y = np.column_stack([np.zeros(n), np.zeros(n), h0, vx0, vy0, v0])   # x, y, h, v_x, v_y, v
-    out = {}
-    out["deploy_height_m"], out["deploy_speed_m_s"] = h0.copy(), v0.copy()
+    stats = {} if stats is None else stats
 
-    def canopy_or_stage(idx, s, canopy):
-        """(dv_x/dt, dv_y/dt, dv/dt) of the samples idx at states s (x, y, h, v_x, v_y, v)."""
-        h = np.maximum(s[:, 2], 0.0)
-        rho, g = _air(atmosphere, ai[idx], h, dT[idx])
-        wu, wv = wind_uv(h, idx)
-        if canopy:
-            return canopy_acceleration(rho, g, s[:, 3], s[:, 4], s[:, 5], wu, wv, cds[idx], m[idx])
-        ax, ay, _, _ = horizontal_acceleration(rho, s[:, 3], s[:, 4], wu, wv, cna[idx], m[idx])
-        return ax, ay, -vertical_acceleration(0.0, stage_drag(rho, s[:, 5], cda[idx]), m[idx], g)
+    def phase_rates(idx, canopy):
+        """rates(h, v_x, v_y, v) -> (dv_x/dt, dv_y/dt, dv/dt) of the samples idx (sorted positions)."""
+        groups, dTi, cdsi, mi, cdai, cnai, widx = _groups(atmosphere, ai[idx]), dT[idx], cds[idx], m[idx], \
+            cda[idx], cna[idx], order[idx]
 
-    # phase 1, free fall in time t = sigma t_deploy (y = x, y, h, v_x, v_y, v)
-    def free_fall(idx):
-        T = tdep[idx]
+        def rates(h, v_x, v_y, v):
+            h = np.maximum(h, 0.0)
+            rho, g = _air(groups, h, dTi)
+            wu, wv = wind_uv(h, widx)
+            if canopy:
+                return canopy_acceleration(rho, g, v_x, v_y, v, wu, wv, cdsi, mi)
+            ax, ay, _, _ = horizontal_acceleration(rho, v_x, v_y, wu, wv, cnai, mi)
+            return ax, ay, -vertical_acceleration(0.0, stage_drag(rho, v, cdai), mi, g)
+        return rates
 
-        def fun(sigma, s):
-            ax, ay, dv = canopy_or_stage(idx, s, False)
-            return T[:, None] * np.column_stack([s[:, 3], s[:, 4], -s[:, 5], ax, ay, dv])
-        return fun
+    def in_time(duration, canopy):
+        """make_fun of a phase integrated in time t = sigma duration, y = (x, y, h, v_x, v_y, v)."""
+        def make_fun(idx):
+            T, rates = duration[idx][:, None], phase_rates(idx, canopy)
 
+            def fun(sigma, s):
+                ax, ay, dv = rates(s[:, 2], s[:, 3], s[:, 4], s[:, 5])
+                return T * np.column_stack([s[:, 3], s[:, 4], -s[:, 5], ax, ay, dv])
+            return fun
+        return make_fun
+
+    # phase 1, free fall for t_deploy
     y = np.column_stack([np.zeros(n), np.zeros(n), h0, vx0, vy0, v0])
     if np.any(tdep > 0):
-        y = integrate_independent(free_fall(np.arange(n)), free_fall, y, rtol=rtol, atol=rtol)
+        free_fall = in_time(tdep, False)
+        y = integrate_independent(free_fall(np.arange(n)), free_fall, y, rtol=rtol, atol=rtol,
+                                  stats=stats.setdefault("free_fall", {}))
     if np.any(y[:, 2] <= 0):
         raise ValueError("every parachute descent must deploy above the ground")
-    out["deploy_height_m"], out["deploy_speed_m_s"] = y[:, 2].copy(), y[:, 5].copy()
+    out = dict(deploy_height_m=y[:, 2].copy(), deploy_speed_m_s=y[:, 5].copy())
 
     # phase 2a, the first OPENING_S under the canopy in time (the speed may start at 0, at apogee)
-    def opening(idx):
-        def fun(sigma, s):
-            ax, ay, dv = canopy_or_stage(idx, s, True)
-            return OPENING_S * np.column_stack([s[:, 3], s[:, 4], -s[:, 5], ax, ay, dv])
-        return fun
-
-    y = integrate_independent(opening(np.arange(n)), opening, y, rtol=rtol, atol=rtol)
+    opening = in_time(np.full(n, OPENING_S), True)
+    y = integrate_independent(opening(np.arange(n)), opening, y, rtol=rtol, atol=rtol,
+                              stats=stats.setdefault("opening", {}))
     if np.any(y[:, 2] <= 0) or np.any(y[:, 5] <= 0.0):
         raise ValueError(f"every parachute descent must still be in the air, descending, {OPENING_S:g} s after "
                          "its deployment")
 
     # phase 2, under the canopy, the height the independent variable: h = h_dep (1 - sigma), the
     # states z = (t, x, y, v_x, v_y, v), dz/dsigma = (dz/dt) (dt/dsigma), dt/dsigma = h_dep / v
-    # (v > 0 under a canopy: it only descends)
+    # (v > 0 under a canopy: it only descends).  Stiff (module docstring): ROS34PW2, its Jacobian in
+    # the velocity columns (the rates do not depend on t, x, y), its steps ending on the atmosphere
+    # grid's rows (where rho(h) changes slope)
     hdep = y[:, 2].copy()
 
     def canopy(idx):
-        H = hdep[idx]
+        H, rates = hdep[idx], phase_rates(idx, True)
 
         def fun(sigma, z):
-            s = np.column_stack([z[:, 1], z[:, 2], H * (1.0 - sigma), z[:, 3], z[:, 4], z[:, 5]])
-            ax, ay, dv = canopy_or_stage(idx, s, True)
+            ax, ay, dv = rates(H * (1.0 - sigma), z[:, 3], z[:, 4], z[:, 5])
             dt_ds = H / np.maximum(z[:, 5], 1e-3)
-            return dt_ds[:, None] * np.column_stack([np.ones_like(H), z[:, 3], z[:, 4], ax, ay, dv])
+            dz = np.empty_like(z)
+            dz[:, 0] = dt_ds
+            for k, rate in ((1, z[:, 3]), (2, z[:, 4]), (3, ax), (4, ay), (5, dv)):
+                dz[:, k] = dt_ds * rate
+            return dz
         return fun
 
+    def next_row(idx, sigma):
+        """sigma at each sample's next atmosphere grid row below its height (1e-6 rows ahead at least)."""
+        H = hdep[idx]
+        h = H * (1.0 - sigma)
+        below = np.empty_like(h)
+        for atm, sl in _groups(atmosphere, ai[idx]):
+            below[sl] = atm.grid_height(np.ceil(atm.grid_position(h[sl]) - 1e-6) - 1.0)
+        return 1.0 - below / H
+
     z = np.column_stack([tdep + OPENING_S, y[:, 0], y[:, 1], y[:, 3], y[:, 4], y[:, 5]])
-    z = integrate_independent(canopy(np.arange(n)), canopy, z, rtol=rtol, atol=rtol)
+    z = integrate_rosenbrock(canopy(np.arange(n)), canopy, z, rtol=rtol, atol=rtol, columns=(3, 4, 5),
+                             next_stop=next_row, stats=stats.setdefault("canopy", {}))
     out["touchdown_time_s"] = z[:, 0]
     out["landing_x_m"], out["landing_y_m"] = z[:, 1], z[:, 2]
     out["touchdown_speed_m_s"] = z[:, 5]
     out["touchdown_horizontal_speed_m_s"] = np.hypot(z[:, 3], z[:, 4])
     out["drift_m"] = np.hypot(out["landing_x_m"], out["landing_y_m"])
-    return out
+    unsorted = {}
+    for k, v in out.items():
+        unsorted[k] = np.empty_like(v)
+        unsorted[k][order] = v
+    return unsorted
 
 
 def simulate_parachute(drag_area_m2: float, mass_kg: float, scenario, rtol: float = 1e-7) -> dict:

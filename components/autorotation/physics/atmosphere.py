@@ -156,11 +156,6 @@ class Atmosphere:
         linear between rows floor(u) and floor(u) + 1 (the generated C uses the same u)."""
         return (h_m - self._h0) * self._inv_dh
 
-    def grid_height(self, u):
-        """The height in m at grid position u (the inverse of :meth:`grid_position`): at integer u
-        the grid's rows, where rho(h) and T(h) change slope (an integrator may stop there)."""
-        return self._h0 + np.asarray(u, dtype=float) / self._inv_dh
-
     @property
     def table(self) -> np.ndarray:
         """The sampled (rho kg/m^3, T K) rows, shape (n, 2), on the uniform grid from h_min_m."""

@@ -141,7 +141,7 @@ def _inverse(a):
 
 
 def integrate_rosenbrock(fun, make_fun, y0, rtol=1e-5, atol=1e-5, h0=1e-3, max_iter=100_000, columns=None,
-                         next_stop=None, on_accept=None, stats=None, jacobian_every=1):
+                         next_stop=None, on_accept=None, stats=None):
     """Integrate dy/ds = f(s, y) for N stiff systems from s = 0 to s = 1 by ROS34PW2 (module
     docstring), each system its own step; returns y(1), shape (N, m).  fun, make_fun, on_accept,
     rtol, atol and the error norm as :func:`integrate_independent`.
@@ -163,9 +163,10 @@ def integrate_rosenbrock(fun, make_fun, y0, rtol=1e-5, atol=1e-5, h0=1e-3, max_i
     clamp((h_acc / h) (err^2 / err_acc)^(1/3) / 0.9)), no increase right after a rejection; on a
     rejection h <- h / clamp(err^(1/3) / 0.9) (a non-finite stage: h / 5); clamp to [1/6, 5].
     next_stop(idx, s) -> the next s > s (per system) a step must not cross (a kink of the rates,
-    e.g. a table row), or None.  jacobian_every: re-evaluate (J, df/ds) every that many iterations
-    (a W-method tolerates the stale matrix).  stats: a dict that receives the iteration count and
-    the accepted / rejected steps summed over the systems.
+    e.g. a table row), or None.  stats: a dict that receives the iteration count and the accepted /
+    rejected steps summed over the systems.  (J and df/ds are evaluated afresh every step: reusing
+    them for 2 or 3 steps, as a W-method may, cost the canopy descent 43-57 % more iterations and
+    more time, as in ar_descent.c.)
     Costs per step: 3 stage rates, f(y_new) (the next step's first stage), and per Jacobian one
     call per column and one for df/ds.
     """
@@ -187,19 +188,18 @@ def integrate_rosenbrock(fun, make_fun, y0, rtol=1e-5, atol=1e-5, h0=1e-3, max_i
     seen = np.zeros(n, dtype=bool)     # a step accepted already
     rejected = np.zeros(n, dtype=bool)
     eye = np.eye(cols.size)
-    for it in range(max_iter):
+    for _ in range(max_iter):
         live = s < 1.0
         end = 1.0 if next_stop is None else np.minimum(next_stop(work, s), 1.0)
         h = np.where(live, np.minimum(h, end - s), 1.0)   # finished systems idle on a dummy step
-        if it % jacobian_every == 0:
-            J = np.empty((y.shape[0], m, cols.size))
-            for k, q in enumerate(cols):
-                yd = y.copy()
-                yd[:, q] = y[:, q] + 1.4901161193847656e-08 * np.maximum(np.abs(y[:, q]), 1.0)
-                J[:, :, k] = (fun(s, yd) - f) / (yd[:, q] - y[:, q])[:, None]
-            sd = s + 1.4901161193847656e-08 * np.maximum(np.abs(s), 1.0)
-            f_s = (fun(sd, y) - f) / (sd - s)[:, None]
-            JP, JQ = J[:, cols, :], J[:, rest, :]
+        J = np.empty((y.shape[0], m, cols.size))
+        for k, q in enumerate(cols):
+            yd = y.copy()
+            yd[:, q] = y[:, q] + 1.4901161193847656e-08 * np.maximum(np.abs(y[:, q]), 1.0)
+            J[:, :, k] = (fun(s, yd) - f) / (yd[:, q] - y[:, q])[:, None]
+        sd = s + 1.4901161193847656e-08 * np.maximum(np.abs(s), 1.0)
+        f_s = (fun(sd, y) - f) / (sd - s)[:, None]
+        JP, JQ = J[:, cols, :], J[:, rest, :]
         hg = h * gam
         inv = _inverse(eye / hg[:, None, None] - JP)
         K = np.empty((ns, y.shape[0], m))
@@ -247,6 +247,5 @@ def integrate_rosenbrock(fun, make_fun, y0, rtol=1e-5, atol=1e-5, h0=1e-3, max_i
                 keep = ~done
                 work, s, y, f, h = work[keep], s[keep], y[keep], f[keep], h[keep]
                 h_acc, err_acc, seen, rejected = h_acc[keep], err_acc[keep], seen[keep], rejected[keep]
-                JP, JQ, f_s = JP[keep], JQ[keep], f_s[keep]
                 fun = make_fun(work)
     raise RuntimeError("integrate_rosenbrock: too many iterations")

@@ -199,9 +199,10 @@ def rotor_footprint(design: Design, samples: dict, base: Scenario = Scenario(), 
 
 
 def parachute_footprint(drag_area_m2: float, mass_kg: float, samples: dict, base: Scenario = Scenario(),
-                        rtol: float = 1e-7) -> dict:
+                        rtol: float = 1e-7, **options) -> dict:
     """The parachute's landings (canopy C_D S in m^2, ``mass_kg`` the stage with its parachute, scaled by
-    each sample's mass factor) from the same deploy state and winds as :func:`rotor_footprint`."""
+    each sample's mass factor) from the same deploy state and winds as :func:`rotor_footprint`;
+    options (stats, integrator) go to :func:`~.parachute_descent.simulate_parachute_batch`."""
     w, d, a = samples["wind_speed_m_s"], samples["wind_direction_deg"], samples["alpha"]
     models = tuple(dict.fromkeys(str(m) for m in samples["atmosphere"]))
     index = np.array([models.index(str(m)) for m in samples["atmosphere"]])
@@ -218,7 +219,8 @@ def parachute_footprint(drag_area_m2: float, mass_kg: float, samples: dict, base
     st = base.stage
     return simulate_parachute_batch(drag_area_m2, mass_kg * samples["mass_factor"], wind_uv, base.h0_m, base.v0_m_s,
                                     samples["t_deploy_s"], st.drag_area_m2, st.crossflow_area_m2, base.vx0_m_s,
-                                    base.vy0_m_s, models, index, samples["temperature_offset_K"], rtol=rtol)
+                                    base.vy0_m_s, models, index, samples["temperature_offset_K"], rtol=rtol,
+                                    **options)
 
 
 def ellipses(x, y, ks=(1, 2, 3)) -> dict:

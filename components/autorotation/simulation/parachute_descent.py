@@ -53,19 +53,23 @@ def _air(groups, h, dT):
 def simulate_parachute_batch(drag_area_m2, mass_kg, wind_uv, h0_m=3000.0, v0_m_s=0.0, t_deploy_s=3.09,
                              stage_drag_area_m2=0.0, stage_crossflow_area_m2=0.0, vx0_m_s=0.0, vy0_m_s=0.0,
                              atmosphere=("thesis",), atmosphere_index=0, temperature_offset_K=0.0,
-                             rtol=1e-7, stats=None) -> dict:
+                             rtol=1e-7, stats=None, integrator="rosenbrock") -> dict:
     """N parachute descents at once (module docstring); every argument broadcasts to (N,).
 
     drag_area_m2: the canopy's C_D S (m^2); mass_kg: everything under it (kg); wind_uv(h, idx) ->
     (wind_u, wind_v) in m/s at heights h (m) for the samples idx (indices into N; the same array
     object for as long as the working set does not change); atmosphere: the model names,
     atmosphere_index the model of each sample; temperature_offset_K: ISA+dT.  stats: a dict that
-    receives each phase's iteration and step counts (:mod:`.batch_ode`).
+    receives each phase's iteration and step counts (:mod:`.batch_ode`).  integrator: the canopy
+    phase's, "rosenbrock" (ROS34PW2, module docstring) or "dopri" (Dormand-Prince 5(4), as before
+    it: the same model, ~6x slower, for comparisons).
     Returns dict of (N,) arrays: landing_x_m, landing_y_m, drift_m, touchdown_time_s,
     touchdown_speed_m_s (vertical), touchdown_horizontal_speed_m_s, deploy_height_m, deploy_speed_m_s.
     """
     if not (np.isfinite(rtol) and 1e-12 <= rtol <= 1e-2):
         raise ValueError(f"rtol must lie in [1e-12, 1e-2], got {rtol!r}")
+    if integrator not in ("rosenbrock", "dopri"):
+        raise ValueError(f"integrator must be 'rosenbrock' or 'dopri', got {integrator!r}")
     arrs = np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, dtype=float)) for a in (
         drag_area_m2, mass_kg, h0_m, v0_m_s, t_deploy_s, stage_drag_area_m2, stage_crossflow_area_m2, vx0_m_s,
         vy0_m_s, atmosphere_index, temperature_offset_K)))
@@ -126,8 +130,7 @@ def simulate_parachute_batch(drag_area_m2, mass_kg, wind_uv, h0_m=3000.0, v0_m_s
     # phase 2, under the canopy, the height the independent variable: h = h_dep (1 - sigma), the
     # states z = (t, x, y, v_x, v_y, v), dz/dsigma = (dz/dt) (dt/dsigma), dt/dsigma = h_dep / v
     # (v > 0 under a canopy: it only descends).  Stiff (module docstring): ROS34PW2, its Jacobian in
-    # the velocity columns (the rates do not depend on t, x, y), its steps ending on the atmosphere
-    # grid's rows (where rho(h) changes slope)
+    # the velocity columns (the rates do not depend on t, x, y)
     hdep = y[:, 2].copy()
 
     def canopy(idx):
@@ -143,18 +146,13 @@ def simulate_parachute_batch(drag_area_m2, mass_kg, wind_uv, h0_m=3000.0, v0_m_s
             return dz
         return fun
 
-    def next_row(idx, sigma):
-        """sigma at each sample's next atmosphere grid row below its height (1e-6 rows ahead at least)."""
-        H = hdep[idx]
-        h = H * (1.0 - sigma)
-        below = np.empty_like(h)
-        for atm, sl in _groups(atmosphere, ai[idx]):
-            below[sl] = atm.grid_height(np.ceil(atm.grid_position(h[sl]) - 1e-6) - 1.0)
-        return 1.0 - below / H
-
     z = np.column_stack([tdep + OPENING_S, y[:, 0], y[:, 1], y[:, 3], y[:, 4], y[:, 5]])
-    z = integrate_rosenbrock(canopy(np.arange(n)), canopy, z, rtol=rtol, atol=rtol, columns=(3, 4, 5),
-                             next_stop=next_row, stats=stats.setdefault("canopy", {}))
+    if integrator == "dopri":
+        z = integrate_independent(canopy(np.arange(n)), canopy, z, rtol=rtol, atol=rtol,
+                                  stats=stats.setdefault("canopy", {}))
+    else:
+        z = integrate_rosenbrock(canopy(np.arange(n)), canopy, z, rtol=rtol, atol=rtol, columns=(3, 4, 5),
+                                 stats=stats.setdefault("canopy", {}))
     out["touchdown_time_s"] = z[:, 0]
     out["landing_x_m"], out["landing_y_m"] = z[:, 1], z[:, 2]
     out["touchdown_speed_m_s"] = z[:, 5]
@@ -167,11 +165,11 @@ def simulate_parachute_batch(drag_area_m2, mass_kg, wind_uv, h0_m=3000.0, v0_m_s
     return unsorted
 
 
-def simulate_parachute(drag_area_m2: float, mass_kg: float, scenario, rtol: float = 1e-7) -> dict:
+def simulate_parachute(drag_area_m2: float, mass_kg: float, scenario, rtol: float = 1e-7, **options) -> dict:
     """One parachute descent through a :class:`~autorotation.simulation.descent.Scenario` (its h0,
     v0, t_deploy, start velocity, atmosphere, temperature offset, stage and wind; mass_kg: the stage
     with its parachute, times the scenario's mass_factor here): the summary dict of
-    :func:`simulate_parachute_batch` with floats."""
+    :func:`simulate_parachute_batch` with floats (options: its stats, integrator)."""
     sc = scenario.validate()
     w = sc.wind
 
@@ -182,5 +180,5 @@ def simulate_parachute(drag_area_m2: float, mass_kg: float, scenario, rtol: floa
 
     r = simulate_parachute_batch(drag_area_m2, mass_kg * sc.mass_factor, wind_uv, sc.h0_m, sc.v0_m_s, sc.t_deploy_s,
                                  sc.stage.drag_area_m2, sc.stage.crossflow_area_m2, sc.vx0_m_s, sc.vy0_m_s,
-                                 (sc.atmosphere,), 0, sc.temperature_offset_K, rtol=rtol)
+                                 (sc.atmosphere,), 0, sc.temperature_offset_K, rtol=rtol, **options)
     return {k: float(v[0]) for k, v in r.items()}

@@ -1,6 +1,7 @@
 """The landing footprint (issue 20a, item 4): ellipse statistics on known distributions, the
-probability within a radius, the parachute batch against its single descents, the rotor footprint
-on both paths, and the constant-wind drift check (item 6)."""
+probability within a radius, the parachute batch against its single descents, the parachute's
+Rosenbrock canopy phase against a tight reference, the rotor footprint on both paths, and the
+constant-wind drift check (item 6)."""
 from __future__ import annotations
 
 import math
@@ -9,6 +10,7 @@ import numpy as np
 import pytest
 
 from autorotation.native import descent as native
+from autorotation.physics.parachute import CANOPIES, area_for_speed_with_own_mass, canopy_mass
 from autorotation.physics.wind import WindProfile
 from autorotation.simulation import footprint as fp
 from autorotation.simulation.descent import Design, Scenario, simulate_descent
@@ -78,6 +80,30 @@ def test_parachute_converges_and_drifts_with_the_air():
     assert a["landing_x_m"] == pytest.approx(b["landing_x_m"], abs=0.1)
     assert b["landing_x_m"] == pytest.approx(10.0 * b["touchdown_time_s"], abs=20.0)
     assert b["touchdown_horizontal_speed_m_s"] == pytest.approx(10.0, abs=1e-3)
+
+
+def test_parachute_rosenbrock_converges_to_a_tight_reference():
+    """The canopy phase by ROS34PW2 at the default rtol 1e-7 against Dormand-Prince 5(4) at rtol
+    1e-10 (an independent method; the same model), two samples (one per atmosphere model) under the
+    benchmark's 2 m/s canopy (the stiff case) from 1000 m: landing points within 1 cm, touchdown
+    times within 1e-4 s; and the Rosenbrock takes < 1/3 of Dormand-Prince's iterations at rtol 1e-7
+    (measured 348 against 1562 here, 382 against 4199 from 2950 m: Dormand-Prince is held by its
+    stability all the way down, the Rosenbrock mostly by the wind's shear near the ground)."""
+    sc = Scenario(h0_m=1000.0)
+    cd0 = CANOPIES["flat_circular"].cd0
+    s0 = float(area_for_speed_with_own_mass(sc.stage.mass_kg, 2.0, cd0, 1.225, 9.80665))
+    s = fp.sample(2, 3)
+    assert set(s["atmosphere"]) == {"thesis", "isa"}
+    args = (cd0 * s0, sc.stage.mass_kg + canopy_mass(s0), s, sc)
+    st_ros, st_dp = {}, {}
+    ros = fp.parachute_footprint(*args, rtol=1e-7, stats=st_ros)
+    ref = fp.parachute_footprint(*args, rtol=1e-10, integrator="dopri")
+    np.testing.assert_allclose(ros["landing_x_m"], ref["landing_x_m"], rtol=0, atol=0.01)
+    np.testing.assert_allclose(ros["landing_y_m"], ref["landing_y_m"], rtol=0, atol=0.01)
+    np.testing.assert_allclose(ros["touchdown_time_s"], ref["touchdown_time_s"], rtol=0, atol=1e-4)
+    np.testing.assert_allclose(ros["touchdown_speed_m_s"], ref["touchdown_speed_m_s"], rtol=1e-6)
+    fp.parachute_footprint(*args, rtol=1e-7, integrator="dopri", stats=st_dp)
+    assert st_ros["canopy"]["iterations"] < st_dp["canopy"]["iterations"] / 3
 
 
 @needs_native

@@ -1,6 +1,6 @@
 """Speed of the descent in a wind and of the landing footprint, side by side in one run (issue 20a).
 
-    python build_tools/benchmark_wind.py [--repeat 3] [--n 10000] [--threads 2]
+    python build_tools/benchmark_wind.py [--repeat 3] [--n 10000] [--threads 2] [--compare-dopri]
 
 Measures, in this one process (best of --repeat wall times; the machine, its load average and CPU
 model are printed: on a shared machine the figures move with the load):
@@ -11,7 +11,19 @@ model are printed: on a shared machine the figures move with the load):
 * the landing footprint: --n Monte Carlo samples (simulation.footprint defaults) for the rotor
   (compiled per-scenario batch on --threads threads) and the parachute (the numpy batch; numpy's
   BLAS threads are pinned to 1 by re-executing with OPENBLAS_NUM_THREADS=1, since its small dot
-  products thrash when the cores are shared); target 10,000 rotor footprints <= 60 s on 2 cores.
+  products thrash when the cores are shared); target 10,000 footprints <= 60 s on 2 cores.
+  --compare-dopri adds the parachute batch with its canopy phase by Dormand-Prince 5(4), the
+  integrator before ROS34PW2 (simulate_parachute_batch(integrator="dopri")), and the change in the
+  2-sigma ellipse and the mean touchdown time between the two at the same rtol (1e-7).
+
+Measured (nproc 2, AMD EPYC, --n 10000, rtol 1e-7): the parachute batch took 77.6 s on main
+d7fabf3 (load 1.5-2.0), its canopy phase by Dormand-Prince with its steps held to ~0.3 s by
+stability (under a 2 m/s canopy the speed relaxes with tau ~ v/(2g) ~ 0.1 s): 4,642 iterations of 6
+rate evaluations.  Now (load 1.4-1.8, --compare-dopri): 30.3 s with the same Dormand-Prince phase
+and cheaper rates (the samples sorted by atmosphere model, the atmosphere lookup by 1-D gathers,
+the wind's direction factors once per working set), 6.3 s with ROS34PW2 (443 iterations of 8
+evaluations); ROS34PW2 - Dormand-Prince: +1.0e-3 m in both 2-sigma semi-axes (17.9 x 16.6 km),
++2.3e-5 s in the mean touchdown time (1389 s).
 
 Prints a markdown table.
 """
@@ -50,6 +62,8 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--n", type=int, default=10000)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--compare-dopri", action="store_true",
+                    help="also the parachute batch with the Dormand-Prince canopy phase (slow)")
     a = ap.parse_args(argv)
     if not native.available():
         sys.exit("benchmark_wind: the compiled path is unavailable")
@@ -71,15 +85,27 @@ def main(argv=None):
     sc = Scenario()
     cd0 = CANOPIES["flat_circular"].cd0
     s0 = float(area_for_speed_with_own_mass(sc.stage.mass_kg, 2.0, cd0, 1.225, 9.80665))
-    t0 = time.perf_counter()
-    p = fp.parachute_footprint(cd0 * s0, sc.stage.mass_kg + canopy_mass(s0), s)
-    t_chute = time.perf_counter() - t0
-    print(f"\n| footprint, {a.n} samples | wall time | per sample | 2-sigma ellipse (semi-axes) |")
-    print("| --- | ---: | ---: | --- |")
-    for name, t, res in ((f"rotor (compiled batch, {a.threads} threads)", t_rotor, r),
-                         (f"parachute S0 {s0:.1f} m2 (numpy batch)", t_chute, p)):
+    rows = [(f"rotor (compiled batch, {a.threads} threads)", t_rotor, r, None)]
+    for integrator in ("rosenbrock", "dopri") if a.compare_dopri else ("rosenbrock",):
+        stats = {}
+        t0 = time.perf_counter()
+        p = fp.parachute_footprint(cd0 * s0, sc.stage.mass_kg + canopy_mass(s0), s, integrator=integrator,
+                                   stats=stats)
+        rows.append((f"parachute S0 {s0:.1f} m2 (numpy batch, canopy phase {integrator})",
+                     time.perf_counter() - t0, p, stats["canopy"]["iterations"]))
+    print(f"\n| footprint, {a.n} samples | wall time | per sample | canopy iterations | 2-sigma ellipse (semi-axes) "
+          "| mean touchdown time |")
+    print("| --- | ---: | ---: | ---: | --- | ---: |")
+    ell = []
+    for name, t, res, iterations in rows:
         e = fp.ellipses(res["landing_x_m"], res["landing_y_m"])["ellipses"][1]
-        print(f"| {name} | {t:.1f} s | {t / a.n * 1e3:.2f} ms | {e['semi_major_m']:.0f} x {e['semi_minor_m']:.0f} m |")
+        ell.append((e["semi_major_m"], e["semi_minor_m"], float(np.mean(res["touchdown_time_s"]))))
+        print(f"| {name} | {t:.1f} s | {t / a.n * 1e3:.2f} ms | {iterations or '-'} | {e['semi_major_m']:.0f} x "
+              f"{e['semi_minor_m']:.0f} m | {ell[-1][2]:.1f} s |")
+    if a.compare_dopri:
+        d = np.subtract(ell[1], ell[2])
+        print(f"\nrosenbrock - dopri (rtol 1e-7): 2-sigma semi-axes {d[0]:+.2e} m, {d[1]:+.2e} m; "
+              f"mean touchdown time {d[2]:+.2e} s")
     print(f"\nmachine after: {machine()}")
 
 

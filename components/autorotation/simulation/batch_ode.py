@@ -15,7 +15,8 @@ axis), ROS34PW2 (Rang & Angermann, BIT Numer. Math. 45 (2005) 761-787; 4 stages,
 embedded order 2, L-stable, stiffly accurate, and a W-method: order 3 with any matrix in place of
 the Jacobian) takes steps set by the tolerance alone.  Its tableau and step control are the compiled
 integrator's (``ros_step`` in native/c/ar_descent.c; the tableau from
-:func:`autorotation.native.codegen.ros34pw2`), so the two agree.
+:func:`autorotation.native.codegen.ros34pw2`), so the two agree; the one addition is the df/ds term
+of a non-autonomous right-hand side (the compiled descent's rates are autonomous within a segment).
 """
 from __future__ import annotations
 
@@ -154,8 +155,9 @@ def integrate_rosenbrock(fun, make_fun, y0, rtol=1e-5, atol=1e-5, h0=1e-3, max_i
     J and df/ds by forward differences of the same fun, J_:q = (f(y + d_q e_q) - f(y)) / d_q with
     d_q = sqrt(eps) max(|y_q|, 1), for the states q in ``columns`` (default all: one fun call each);
     the other columns are 0 (pass only the states the rates depend on: a W-method keeps its order
-    with any matrix).  df/ds is no luxury: without it (the W-method's s column 0) the canopy descent
-    of :mod:`.parachute_descent`, forced through rho(h), took 4.8x more steps.  With J nonzero only
+    with any matrix).  df/ds is no luxury: without it (the W-method's s column 0) the canopy phase of
+    :mod:`.parachute_descent` (forced through rho(h) and the wind) took 3,940 iterations instead of
+    433 (1000 samples, rtol 1e-7), as many as Dormand-Prince.  With J nonzero only
     in the columns P the linear system splits: (I/(h gamma) - J_PP) k_P = r_P (one batched p x p
     inverse per step for the 4 stages), then k_Q = h gamma (r_Q + J_QP k_P).
     Step control as ar_descent.c's ros_step (rodas.f): on acceptance (err < 1) h <- h / fac with

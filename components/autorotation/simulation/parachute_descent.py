@@ -10,10 +10,19 @@ a second, :func:`~autorotation.physics.parachute.inflation_history`) is left out
 without a lag.  State per sample (x, y, h, v_x, v_y, v): m east / north of the start, height above
 ground, m/s east / north, descent speed positive down.
 
-Integration: Dormand-Prince 5(4) with a step per sample (:mod:`.batch_ode`, vectorised over the
-samples), the free fall and the first OPENING_S = 5 s under the canopy in time, the rest with the height as the independent variable
-(h = h_dep (1 - sigma), dt/dsigma = h_dep / v, v > 0 under a canopy), so that every sample ends
-exactly at the ground without an event; rtol (default 1e-7) on every state.
+Integration (:mod:`.batch_ode`, vectorised over the samples, a step per sample; rtol, default
+1e-7, on every state): the free fall and the first OPENING_S = 5 s under the canopy in time by
+Dormand-Prince 5(4), the rest with the height as the independent variable (h = h_dep (1 - sigma),
+dt/dsigma = h_dep / v, v > 0 under a canopy), so that every sample ends exactly at the ground
+without an event, by the Rosenbrock-W method ROS34PW2 (the compiled descent's, Rang & Angermann
+2005).  That phase is stiff for an explicit method: under the canopy the speed relaxes to the
+terminal speed with a time constant tau = v/(2g), 0.1 s at 2 m/s, so Dormand-Prince (stability
+boundary h/tau ~ 3.3) is held to ~0.3 s steps over a descent of ~1,400 s whatever rtol asks.
+Measured, 10,000 footprints under the 2 m/s canopy of build_tools/benchmark_wind.py at rtol 1e-7:
+4,642 iterations (the slowest sample's steps, 6 rate evaluations each) with Dormand-Prince, 443
+(8 evaluations each) with ROS34PW2, whose steps are then set by the accuracy (most of them in the
+last 100 m, where the power-law wind's shear grows without bound); the landing points agree within
+5 mm, the touchdown times within 7e-5 s.  integrator="dopri" keeps Dormand-Prince for comparisons.
 """
 from __future__ import annotations
 

@@ -75,19 +75,28 @@ def integrate_independent(fun, make_fun, y0, rtol=1e-5, atol=1e-5, h0=1e-3, max_
         y = np.where(ok[:, None], y_new, y)
         f = np.where(ok[:, None], f_new, f)
         h = h * factor
-        done = s >= 1.0
-        if done.any():
-            out[work[done]] = y[done]
-            if done.all():
-                return out
-            if done.mean() > 0.3:  # shrink the working set
-                keep = ~done
-                work, s, y, f, h = work[keep], s[keep], y[keep], f[keep], h[keep]
-                K = np.empty((7, keep.sum(), m))
-                fun = make_fun(work)
-            else:
-                h = np.where(done, 0.0, h)  # finished systems idle until the next shrink
+        finished, keep = _retire(out, work, s, y)
+        if finished:
+            return out
+        if keep is not None:
+            work, s, y, f, h = (a[keep] for a in (work, s, y, f, h))
+            K = np.empty((7, keep.sum(), m))
+            fun = make_fun(work)
+        else:
+            h = np.where(s >= 1.0, 0.0, h)  # finished systems idle until the next shrink
     raise RuntimeError("integrate_independent: too many iterations")
+
+
+def _retire(out, work, s, y):
+    """Store the finished systems' (s >= 1) y in out[work]; returns (all finished, the mask of the
+    systems to keep when more than 30 % have finished (the working set then shrinks), else None)."""
+    done = s >= 1.0
+    if not done.any():
+        return False, None
+    out[work[done]] = y[done]
+    if done.all():
+        return True, None
+    return False, (~done if done.mean() > 0.3 else None)
 
 
 def _independent_stages(tab) -> np.ndarray:
@@ -240,14 +249,11 @@ def integrate_rosenbrock(fun, make_fun, y0, rtol=1e-5, atol=1e-5, h0=1e-3, max_i
         y = np.where(ok[:, None], y_new, y)
         f = np.where(ok[:, None], f_new, f)
         h = h / np.where(ok, fac_ok, fac_bad)
-        done = s >= 1.0
-        if done.any():
-            out[work[done]] = y[done]
-            if done.all():
-                return out
-            if done.mean() > 0.3:  # shrink the working set
-                keep = ~done
-                work, s, y, f, h = work[keep], s[keep], y[keep], f[keep], h[keep]
-                h_acc, err_acc, seen, rejected = h_acc[keep], err_acc[keep], seen[keep], rejected[keep]
-                fun = make_fun(work)
+        finished, keep = _retire(out, work, s, y)
+        if finished:
+            return out
+        if keep is not None:
+            work, s, y, f, h, h_acc, err_acc, seen, rejected = (
+                a[keep] for a in (work, s, y, f, h, h_acc, err_acc, seen, rejected))
+            fun = make_fun(work)
     raise RuntimeError("integrate_rosenbrock: too many iterations")

@@ -166,7 +166,7 @@ def integrate_rosenbrock(fun, make_fun, y0, rtol=1e-5, atol=1e-5, h0=1e-3, max_i
     the other columns are 0 (pass only the states the rates depend on: a W-method keeps its order
     with any matrix).  df/ds is no luxury: without it (the W-method's s column 0) the canopy phase of
     :mod:`.parachute_descent` (forced through rho(h) and the wind) took 3,940 iterations instead of
-    433 (1000 samples, rtol 1e-7), as many as Dormand-Prince.  With J nonzero only
+    433 (1000 samples, rtol 1e-7; Dormand-Prince 4,591).  With J nonzero only
     in the columns P the linear system splits: (I/(h gamma) - J_PP) k_P = r_P (one batched p x p
     inverse per step for the 4 stages), then k_Q = h gamma (r_Q + J_QP k_P).
     Step control as ar_descent.c's ros_step (rodas.f): on acceptance (err < 1) h <- h / fac with

@@ -19,9 +19,9 @@ model are printed: on a shared machine the figures move with the load):
 Measured (nproc 2, AMD EPYC, --n 10000, rtol 1e-7): the parachute batch took 77.6 s on main
 d7fabf3 (load 1.5-2.0), its canopy phase by Dormand-Prince with its steps held to ~0.3 s by
 stability (under a 2 m/s canopy the speed relaxes with tau ~ v/(2g) ~ 0.1 s): 4,642 iterations of 6
-rate evaluations.  Now (load 1.4-1.8, --compare-dopri): 30.3 s with the same Dormand-Prince phase
+rate evaluations.  Now (load 0.8-1.2, --compare-dopri): 28.6 s with the same Dormand-Prince phase
 and cheaper rates (the samples sorted by atmosphere model, the atmosphere lookup by 1-D gathers,
-the wind's direction factors once per working set), 6.3 s with ROS34PW2 (443 iterations of 8
+the wind's direction factors once per working set), 5.7 s with ROS34PW2 (443 iterations of 8
 evaluations); ROS34PW2 - Dormand-Prince: +1.0e-3 m in both 2-sigma semi-axes (17.9 x 16.6 km),
 +2.3e-5 s in the mean touchdown time (1389 s).
 

@@ -75,3 +75,12 @@ def test_rosenbrock_on_a_stiff_linear_system():
     y = integrate_independent(forced(lam)(np.arange(3)), forced(lam), y0, rtol=1e-6, atol=1e-6, on_accept=on_accept)
     assert np.abs(y - exact(lam)).max() < 10e-6
     assert dp_count[0] > 10 * counts[1e-6][0]
+
+
+@pytest.mark.parametrize("p", [1, 2, 3, 4])
+def test_small_inverses_match_lapack(p):
+    """The stacked p x p inverses of the Rosenbrock's linear systems (adjugate for p <= 3)."""
+    from autorotation.simulation.batch_ode import _inverse
+
+    a = np.random.default_rng(p).normal(size=(50, p, p)) + 3.0 * np.eye(p)
+    np.testing.assert_allclose(_inverse(a), np.linalg.inv(a), rtol=1e-12, atol=1e-12)

@@ -129,8 +129,9 @@ void ar_oblique_sections_forces_tip(%(forces_tip)s);
 
 
 ALIGNED = """\
-/* on a cache line (the caller's element arrays too, ar_oblique.c): no scalar peel before the vector loop */
-#if defined(__GNUC__) || defined(__clang__)
+/* on a cache line (the caller's element arrays too, ar_oblique.c): no scalar peel before the vector loop;
+ * not on Windows (GCC bug 54412: no stack realignment for locals above 16 bytes) */
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(_WIN32)
 #define AR_ALIGNED __attribute__((aligned(64)))
 #else
 #define AR_ALIGNED

@@ -14,9 +14,10 @@
 
 #define call ar_call_generated
 
-/* the element arrays on a cache line: the vectorised section loop then needs no scalar peel to
- * align its stores (without this a fifth of its elements went through scalar atan2 and log) */
-#if defined(__GNUC__) || defined(__clang__)
+/* the element arrays on a cache line, so that the vectorised section loop needs no scalar peel to
+ * align its stores; not on Windows, where GCC does not realign the stack for locals above 16 bytes
+ * (GCC bug 54412: aligned AVX moves would fault) */
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(_WIN32)
 #define AR_ALIGNED __attribute__((aligned(64)))
 #else
 #define AR_ALIGNED

@@ -724,6 +724,18 @@ def test_win64_binaries_under_wine_give_the_linux_numbers(wine_host, c_host, c_d
                                   options=fmi2_host.SPIN_UP_INPUTS)
     lin = list(map(float, _run([linux_exe, "rotor", lcfg], fmi2_host.clean_env())))
     assert win == pytest.approx(lin, rel=WINE_TOL) and lin[0] > 5.0
+    # the rotor in oblique flow (the generated azimuth loop), without and with the blade tip loss:
+    # the same numbers, and not the axial ones
+    for extra in ({"V_h_x": 6.0, "V_h_y": -2.0}, {"V_h_x": 6.0, "V_h_y": -2.0, "blade_tip_loss": 0.97}):
+        tag = "-tip" if "blade_tip_loss" in extra else ""
+        cfg = fmi2_host.write_config(d / f"oblique{tag}.cfg", FMUS, d / f"fmus-oblique{tag}", components=("rotor",),
+                                     options=fmi2_host.SPIN_UP_INPUTS, style="wine", extra_params={"rotor": extra})
+        win_o = list(map(float, _run([wine, exe, "rotor", fmi2_host.wine_path(cfg)], env, timeout=300)))
+        lcfg = fmi2_host.write_config(ld / f"oblique{tag}-l.cfg", FMUS, ld / f"fmus-oblique{tag}-l",
+                                      components=("rotor",), options=fmi2_host.SPIN_UP_INPUTS,
+                                      extra_params={"rotor": extra})
+        lin_o = list(map(float, _run([linux_exe, "rotor", lcfg], fmi2_host.clean_env())))
+        assert win_o == pytest.approx(lin_o, rel=WINE_TOL) and abs(lin_o[1] / lin[1] - 1) > 1e-3, (extra, lin, lin_o)
     for name, sc in SCENARIOS.items():
         wcfg = fmi2_host.write_config(d / f"descent-{name}.cfg", FMUS, d / f"fmus-{name}", scenario=sc,
                                       options=fmi2_host.descent_options(scenario=sc, step=H),

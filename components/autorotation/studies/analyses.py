@@ -270,3 +270,34 @@ def vortex_ring_entry(table, mass_kg, radius_m, t_from=None):
     k = int(np.flatnonzero(sel)[0])
     return dict(t_s=float(t[k]), v_m_s=float(v[k]), v_h_m_s=float(v_h[k]),
                 h_m=float(np.asarray(table["h"])[k]) if "h" in table else None)
+
+
+# --------------------------------------------------------------------------------------------
+# the knee of the CdR(lambda) curve
+# --------------------------------------------------------------------------------------------
+def cdr_knee_lambda(lambda_axial, cdr, lambda_max=1.5):
+    """lambda_axial [-] at the knee of the rotor drag coefficient curve CdR(lambda_axial) (paper
+    figs. 6 and 16: flat while the blade is fully stalled at high lambda, steep below the knee).
+
+    The knee is found geometrically (the "Kneedle" rule, Satopaa, Albrecht, Irwin & Raghavan 2011,
+    "Finding a 'kneedle' in a haystack", ICDCS workshops): on the branch from the CdR maximum to
+    ``lambda_max``, both axes normalised to [0, 1], the point farthest from the straight chord
+    between the branch's two ends.  It is the bend seen in the figure, unlike the lambda at which
+    a_v starts rising again (which lies on the steep part).  ``lambda_axial``, ``cdr``: the deployed
+    descent's samples in any order; None if the branch has fewer than 3 points."""
+    lam, c = np.asarray(lambda_axial, float), np.asarray(cdr, float)
+    ok = np.isfinite(lam) & np.isfinite(c) & (lam <= lambda_max)
+    lam, c = lam[ok], c[ok]
+    if lam.size < 3:
+        return None
+    branch = lam >= lam[np.argmax(c)]
+    lam, c = lam[branch], c[branch]
+    order = np.argsort(lam)
+    lam, c = lam[order], c[order]
+    if lam.size < 3 or lam[-1] <= lam[0] or np.ptp(c) <= 0.0:
+        return None
+    x = (lam - lam[0]) / (lam[-1] - lam[0])
+    y = (c - c.min()) / np.ptp(c)
+    x0, y0, x1, y1 = x[0], y[0], x[-1], y[-1]
+    dist = np.abs((y1 - y0) * x - (x1 - x0) * y + x1 * y0 - y1 * x0) / np.hypot(x1 - x0, y1 - y0)
+    return float(lam[int(np.argmax(dist))])

@@ -129,9 +129,11 @@ class FlareComparison:
         axes[1, 0].legend(handles=[ln for ln in axes[1, 0].get_lines() if ln.get_label().startswith("g limit")],
                           fontsize=8, loc="upper left")
         d = o.design
+        rp = self.table().get("optimal_flare_replay")   # the replay's touchdown: what the descent lands at
+        flown = ("" if rp is None else f", replayed {rp['touchdown_speed_m_s']:.2f} m/s at {rp['peak_g']:.2f} g")
         fig.suptitle(f"optimal collective flare below {o.settings.flare_height_m:g} m (casadi + IPOPT, "
                      f"replayed through the descent): touchdown {o.touchdown_speed_m_s:.2f} m/s (OCP), "
-                     f"peak {o.peak_g:.2f} g\nN_b {d.nb}, R {d.radius_m:g} m, c {d.chord_m:g} m, "
+                     f"peak {o.peak_g:.2f} g{flown}\nN_b {d.nb}, R {d.radius_m:g} m, c {d.chord_m:g} m, "
                      f"theta {math.degrees(d.theta_rad):.4g} deg", fontsize=10)
         fig.tight_layout()
         if path is not None:

@@ -14,8 +14,14 @@ Each basis is one row group of one table (:func:`trade_table`):
 (d) descent time and wind drift: the parachute moving with the air (:func:`descent_and_drift`), the
     rotor's descent simulated in the wind (:func:`rotor_drift`, the footprints' and the wind
     study's function), with its horizontal touchdown speed (:func:`rotor_landing_in`);
-(e) the rotor with the collective flare, step and optimal, beside the parachute sized for the
+(e) the rotor with the collective flare: the step flare, and the optimal flare flown closed loop
+    (sensors, estimator, servo and the dispersions of :mod:`autorotation.control.closed_loop`: its
+    p95 touchdown speed, not the perfect-knowledge replay), beside the parachute sized for the
     same touchdown speed.
+
+Every rotor number carries the inflow band (:func:`inflow_band`: the same descent under every
+validated inflow configuration, :func:`autorotation.studies.validation.band_configs`).  What is not
+modelled is listed (:data:`NOT_MODELLED`): the rotor's deployment (unfolding) load above all.
 
 The physics is in :mod:`autorotation.physics.parachute` (canopy) and :mod:`autorotation.physics.wind`
 (profiles, drift); the rotor numbers come from :func:`~autorotation.simulation.descent.simulate_descent`
@@ -39,6 +45,7 @@ from ..physics.body import Stage
 from ..physics.wind import WindProfile
 from ..simulation.descent import G0, Design, Scenario, simulate_descent
 from ..simulation.landing import rotor_landing
+from .validation import scenario_for
 
 __all__ = ["NACA0012_THICKNESS_RATIO", "ChuteSettings", "blade_stowed_volume_m3", "stage_volume_m3",
            "rotor_reference", "canopy_for_speed", "canopy_of_area", "opening_load",
@@ -85,11 +92,13 @@ def stage_volume_m3(stage: Stage = Stage()) -> float:
     return float(stage.base_area_m2 * stage.length_m)
 
 
-def rotor_reference(design: Design = Design(), scenario: Scenario = Scenario(), rtol: float = 1e-5) -> dict:
+def rotor_reference(design: Design = Design(), scenario: Scenario = Scenario(), rtol: float = 1e-5,
+                    output_dt: float = 0.05) -> dict:
     """The rotor's descent (simulate_descent) reduced to what the trade needs: summary numbers,
     its recovery mass, stowed-volume bound, deployment state, the (t, h) of the descent from
-    the deployment on, and the peaks in g."""
-    r = simulate_descent(design, scenario, rtol=rtol)
+    the deployment on, and the peaks in g.  ``output_dt`` (s): the output grid the peaks and the
+    largest thrust are sampled on (the studies' 2 ms, ``analyses.FINE_DT``, for sharp peaks)."""
+    r = simulate_descent(design, scenario, rtol=rtol, output_dt=output_dt)
     s, tab = r.summary, r.table
     stage = scenario.stage
     on = tab["t"] >= s["deploy_time_s"] - 1e-12
@@ -104,6 +113,32 @@ def rotor_reference(design: Design = Design(), scenario: Scenario = Scenario(), 
         peak_g=s["max_g"], deploy_peak_g=peaks[0][1] if peaks else None, a_v_peaks_g=peaks,
         max_thrust_N=float(tab["thrust"][i_t]), max_thrust_t_s=float(tab["t"][i_t]),
         t=tab["t"][on], h=tab["h"][on], v=tab["v"][on], a_v_g=tab["a_v"][on] / G0)
+
+
+NOT_MODELLED = (
+    ("rotor deployment (unfolding) load", "the descent starts with the blades unfolded and at rest; the "
+     "unfolding dynamics and the hub's snatch load are not modelled (the structural checks bound the deployment "
+     "with a dynamic amplification factor of 2, Biggs 1964: physics/blade_checks.py)"),
+    ("parachute snatch and line stretch", "Pflanz's method starts at line stretch; the snatch force before "
+     "inflation is not modelled"),
+    ("rotor hub, actuator and folding hinges", "not in the thesis mass model's mass or the stowed-volume bound"),
+)
+
+
+def inflow_band(design: Design, scenario: Scenario, configs, rtol: float = 1e-5, output_dt: float = 0.05) -> dict:
+    """:func:`rotor_reference` of ``design`` under each inflow configuration of ``configs``
+    (:class:`autorotation.studies.validation.ModelConfig`, e.g. ``validation.band_configs()``):
+    label -> reference.  The inflow model's uncertainty (docs/inflow.md: no model fits TN-2474 in
+    every regime) carried into every rotor number of the trade."""
+    return {c.label: rotor_reference(design, scenario_for(c, scenario), rtol, output_dt) for c in configs}
+
+
+def band_text(values, spec: str = ".2f", what: str = "inflow models") -> str:
+    """`` (lo-hi over n <what>)`` of ``values`` (the band a number carries), '' for fewer than two."""
+    v = [float(x) for x in values if x is not None]
+    if len(v) < 2:
+        return ""
+    return f" ({min(v):{spec}}-{max(v):{spec}} over {len(v)} {what})"
 
 
 def _air(settings: ChuteSettings, h_m=0.0, scenario: Scenario = Scenario()):

@@ -246,6 +246,21 @@ def error_table(results: list[dict], forward: bool = False) -> str:
     return "\n".join(lines)
 
 
+def band_configs(quick: bool = False) -> tuple:
+    """The inflow configurations of the inflow band: :data:`DEFAULT_CONFIGS` with and without
+    Wheatley's blade tip loss (12; ``"prandtl"`` needs a measured C_T and is left out); ``quick``:
+    the paper model and the calibrated curve (the band's two ends for the GA design)."""
+    if quick:
+        return (ModelConfig("paper"), ModelConfig(inflow.CASTLES_GRAY_CALIBRATED))
+    return all_configs(DEFAULT_CONFIGS, (None, "wheatley"))
+
+
+def scenario_for(config: ModelConfig, scenario):
+    """``scenario`` with the inflow model and options of ``config``."""
+    return replace(scenario, inflow=config.inflow, tip_loss=config.tip_loss,
+                   induced_power_factor=config.induced_power_factor, blade_tip_loss=config.blade_tip_loss)
+
+
 def touchdown_band(design, scenario, configs=None, rtol: float = 1e-5) -> dict:
     """Touchdown speed (m/s) of ``design`` in ``scenario`` under every validated inflow
     configuration (default: :data:`DEFAULT_CONFIGS` with and without Wheatley's blade tip loss;
@@ -254,12 +269,10 @@ def touchdown_band(design, scenario, configs=None, rtol: float = 1e-5) -> dict:
     from ..simulation.descent import simulate_descent
 
     if configs is None:
-        configs = all_configs(DEFAULT_CONFIGS, (None, "wheatley"))
+        configs = band_configs()
     out = {}
     for c in configs:
-        sc = replace(scenario, inflow=c.inflow, tip_loss=c.tip_loss,
-                     induced_power_factor=c.induced_power_factor, blade_tip_loss=c.blade_tip_loss)
-        out[c.label] = float(simulate_descent(design, sc, rtol=rtol).summary["touchdown_speed_m_s"])
+        out[c.label] = float(simulate_descent(design, scenario_for(c, scenario), rtol=rtol).summary["touchdown_speed_m_s"])
     speeds = list(out.values())
     out["band"] = (min(speeds), max(speeds))
     return out

@@ -12,6 +12,8 @@ Targets: descent time within 2 %, drift within 5 % or 20 m.
 from __future__ import annotations
 
 import math
+import re
+from pathlib import Path
 
 import pytest
 
@@ -41,12 +43,35 @@ def rocketpy_descent(rows, mass_kg=MASS_KG, cds=CDS_M2, h0=H0_M):
     return f.t_final, f.x_impact, f.y_impact
 
 
+DOC_ROWS = {"table": "| table (0, 0), (500 m: 5, -0.5), (3000 m: 12, -3) m/s |",
+            "constant": "| constant 10 m/s from the west |"}
+
+
+def doc_figures(row_id):
+    """docs/wind.md's RocketPy row ``row_id``: ((t, x, y) RocketPy, (t, x, y) ours) as printed (strings)."""
+    text = (Path(__file__).resolve().parents[1] / "docs" / "wind.md").read_text()
+    line = next(ln for ln in text.splitlines() if ln.startswith(DOC_ROWS[row_id]))
+    cells = [c.strip() for c in line.strip("|").split("|")][1:3]
+    return [re.fullmatch(r"([-\d.]+) s, \(([-\d.]+), ([-\d.]+)\) m", c).groups() for c in cells]
+
+
+def within_printed(printed: str, value: float) -> bool:
+    """value rounds to the printed figure: within half a unit of its last digit."""
+    decimals = len(printed.split(".")[1]) if "." in printed else 0
+    return abs(float(printed) - value) <= 0.5 * 10.0 ** -decimals + 1e-9
+
+
 @pytest.mark.parametrize("rows", [ROWS, [(0.0, 10.0, 0.0), (3000.0, 10.0, 0.0)]], ids=["table", "constant"])
-def test_parachute_descent_matches_rocketpy(rows):
+def test_parachute_descent_matches_rocketpy(rows, request):
     t_rp, x_rp, y_rp = rocketpy_descent(rows)
     sc = Scenario(h0_m=H0_M, t_deploy_s=0.0, atmosphere="isa", wind=WindProfile("table", table=rows),
                   stage=Stage())
     ours = simulate_parachute(CDS_M2, MASS_KG, sc)
+    # docs/wind.md prints this run: every figure of its row rounds from these numbers
+    printed_rp, printed_ours = doc_figures(request.node.callspec.id)
+    for printed, value in zip(printed_rp + printed_ours, (t_rp, x_rp, y_rp, ours["touchdown_time_s"],
+                                                          ours["landing_x_m"], ours["landing_y_m"])):
+        assert within_printed(printed, value), (request.node.callspec.id, printed, value)
     assert ours["touchdown_time_s"] == pytest.approx(t_rp, rel=0.02)
     drift_rp = math.hypot(x_rp, y_rp)
     assert abs(ours["drift_m"] - drift_rp) <= max(0.05 * drift_rp, 20.0)

@@ -11,7 +11,8 @@ full-size run's results JSON with its parameters and meta.  ``--from DIR`` first
 ``run_studies.py`` output folder (the studies it holds; each must have run with its default,
 full-size parameters).  The blocks between ``<!-- BEGIN GENERATED: key -->`` and ``<!-- END GENERATED: key -->``
 are replaced: ``parameters`` (every notebook's parameters cell), ``summary`` (verdict counts and
-wall times), ``<study>`` (numbers, figures and verdicts).  tests/test_studies.py checks that the docs match
+wall times), ``<study>`` (numbers, the conclusions a notebook prints from them
+(``report["conclusions"]``, where it has them), figures and verdicts).  tests/test_studies.py checks that the docs match
 the committed JSON, that the JSON comes from default parameters and that its verdicts are the ones
 the notebooks now produce.
 
@@ -196,6 +197,9 @@ def blocks(docs):
             b[n] = f"({n}: no report in its results)"
             continue
         b[n] = "Numbers (paper beside ours):\n\n" + rp.render_numbers(rep)
+        if rep.get("conclusions"):   # sentences the notebook printed from its own numbers
+            b[n] += "\n\nConclusions (printed by the notebook from these numbers):\n\n" + "\n".join(
+                f"* {c}" for c in rep["conclusions"])
         if rep.get("figures"):
             b[n] += "\n\nFigures (docs/figures/):\n\n" + render_figures(rep)
         if rep["verdicts"]:

@@ -63,6 +63,10 @@ class Claim:
 
 
 SB = lambda: number("stall_boundary", "stall boundary, ours")
+# the momentum inflow's step flare: its own peak, the descent's largest a_v, the deployment peak [g]
+MOMENTUM_PEAKS = lambda: (number("inflow_validation", "step flare, momentum", 1),
+                          note("inflow_validation", "touchdown speed, momentum", r"largest a_v ([\d.]+) g"),
+                          note("inflow_validation", "touchdown speed, momentum", r"at deployment ([\d.]+) g"))
 V = lambda q, i=None: (lambda: number("verification", q, i))
 
 CLAIMS = [
@@ -103,15 +107,11 @@ CLAIMS = [
           "step flare touchdown and peak"),
     Claim("docs/reproduction.md", r"with the momentum inflow the same step peaks at ([\d.]+) g \(below that\s+descent's "
           r"largest a_v, ([\d.]+) g at the end of the stalled phase; its deployment peak is ([\d.]+) g\)",
-          lambda: (number("inflow_validation", "step flare, momentum", 1),
-                   note("inflow_validation", "touchdown speed, momentum", r"largest a_v ([\d.]+) g"),
-                   note("inflow_validation", "touchdown speed, momentum", r"at deployment ([\d.]+) g")),
+          MOMENTUM_PEAKS,
           "the momentum step flare's own peak, the descent's largest a_v, its deployment peak"),
     Claim("docs/inflow.md", r"with `momentum` the flare peaks at ([\d.]+) g,\s+below the descent's own largest a_v, "
           r"([\d.]+) g at the end of the stalled phase; its deployment peak\s+is ([\d.]+) g\)",
-          lambda: (number("inflow_validation", "step flare, momentum", 1),
-                   note("inflow_validation", "touchdown speed, momentum", r"largest a_v ([\d.]+) g"),
-                   note("inflow_validation", "touchdown speed, momentum", r"at deployment ([\d.]+) g")),
+          MOMENTUM_PEAKS,
           "as in reproduction.md"),
     Claim("docs/inflow.md", r"with `dynamic_inflow` the spike is back \(([\d.]+) g",
           lambda: (number("inflow_validation", "step flare, johnson+tip+ground+dynamic", 1),), "dynamic-inflow step peak"),

@@ -11,8 +11,10 @@ on its page fails too: a claim is edited with its page, never dropped silently. 
 only (no simulation): the figures come from the committed full-size runs.
 
 docs/wind.md's RocketPy table is checked against the RocketPy run itself
-(tests/test_wind_rocketpy.py), docs/stability.md's and docs/gusts.md's tables against their scripts'
-own output (not here).
+(tests/test_wind_rocketpy.py).  Not mapped yet: the benchmark tables (docs/speed.md, fmi_benchmarks.md,
+the cost tables of inflow.md and wind.md: measurements of one run on a shared machine, dated
+beside them) and the prose of docs/stability.md, gusts.md, structure.md, closed_loop.md and
+oblique.md, whose figures come from their build_tools scripts rather than from docs/results.
 """
 from __future__ import annotations
 
@@ -166,6 +168,16 @@ CLAIMS = [
           lambda: (number("wind_drift", "GA optimum (paper table 1), constant 10 m/s: drift, touchdown time, "
                                         "w (t_touchdown - t_deploy), time to 95 % of the wind's speed", 1),),
           "constant-wind touchdown time"),
+    Claim("docs/wind.md", r"at 12 m/s \(power law\) the GA rotor drifts ([\d.]+) km in (\d+) s, a parachute\s+sized for the "
+          r"paper's 5\.95 m/s goal ([\d.]+) km in (\d+) s; the 2-sigma footprint ellipses \(2000 samples\)\s+are ([\d.]+) x "
+          r"([\d.]+) km \(rotor\) and ([\d.]+) x ([\d.]+) km \(parachute\); (\d+) % of the rotor's landings and (\d+) % of the",
+          lambda: (lambda r, c, er, ec: (r[0] / 1e3, r[1], c[0] / 1e3, c[1], er[0] / 1e3, er[1] / 1e3, ec[0] / 1e3, ec[1] / 1e3,
+                                         100 * er[2], 100 * ec[2]))(
+              number("wind_drift", "GA optimum (paper table 1): drift at 12 m/s (power law), time in the air"),
+              number("wind_drift", "parachute: drift at 12 m/s (power law), time in the air"),
+              number("wind_drift", "GA optimum (paper table 1): 2-sigma ellipse semi-axes, P(within 1000 m)"),
+              number("wind_drift", "parachute: 2-sigma ellipse semi-axes, P(within 1000 m)")),
+          "the wind study's drift, time in the air, footprints"),
     Claim("docs/wind.md", r"lands with a large horizontal ground speed \(([\d.]+) m/s at 10 m/s at\s+10 m, ([\d.]+) m/s at "
           r"12 m/s\)",
           lambda: (lambda v: (v[-2], v[-1]))(

@@ -170,13 +170,17 @@ CLAIMS = [
           "constant-wind touchdown time"),
     Claim("docs/wind.md", r"at 12 m/s \(power law\) the GA rotor drifts ([\d.]+) km in (\d+) s, a parachute\s+sized for the "
           r"paper's 5\.95 m/s goal ([\d.]+) km in (\d+) s; the 2-sigma footprint ellipses \(2000 samples\)\s+are ([\d.]+) x "
-          r"([\d.]+) km \(rotor\) and ([\d.]+) x ([\d.]+) km \(parachute\); (\d+) % of the rotor's landings and (\d+) % of the",
-          lambda: (lambda r, c, er, ec: (r[0] / 1e3, r[1], c[0] / 1e3, c[1], er[0] / 1e3, er[1] / 1e3, ec[0] / 1e3, ec[1] / 1e3,
-                                         100 * er[2], 100 * ec[2]))(
+          r"([\d.]+) km \(rotor\) and ([\d.]+) x ([\d.]+) km \(parachute\); (\d+) % of the rotor's landings and (\d+) % of the"
+          r"\s+parachute's fall within 1 km of their mean landing point\. A canopy sized for the rotor's own\s+still-air "
+          r"([\d.]+) m/s \(the same samples\) spreads ([\d.]+) x ([\d.]+) km \((\d+) % within 1 km\)",
+          lambda: (lambda r, c, er, ec, eo: (r[0] / 1e3, r[1], c[0] / 1e3, c[1], er[0] / 1e3, er[1] / 1e3, ec[0] / 1e3,
+                                             ec[1] / 1e3, 100 * er[2], 100 * ec[2], number("verification", "touchdown speed"),
+                                             eo[0] / 1e3, eo[1] / 1e3, 100 * eo[2]))(
               number("wind_drift", "GA optimum (paper table 1): drift at 12 m/s (power law), time in the air"),
               number("wind_drift", "parachute: drift at 12 m/s (power law), time in the air"),
               number("wind_drift", "GA optimum (paper table 1): 2-sigma ellipse semi-axes, P(within 1000 m)"),
-              number("wind_drift", "parachute: 2-sigma ellipse semi-axes, P(within 1000 m)")),
+              number("wind_drift", "parachute: 2-sigma ellipse semi-axes, P(within 1000 m)"),
+              number("wind_drift", "parachute for the rotor's 8.48 m/s: 2-sigma ellipse semi-axes, P(within 1000 m)")),
           "the wind study's drift, time in the air, footprints"),
     Claim("docs/wind.md", r"lands with a large horizontal ground speed \(([\d.]+) m/s at 10 m/s at\s+10 m, ([\d.]+) m/s at "
           r"12 m/s\)",

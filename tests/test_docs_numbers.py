@@ -154,6 +154,16 @@ CLAIMS = [
                    number("ga_optimisation", "structural-mass GA optimum c [m]"),
                    number("ga_optimisation", "structural-mass GA optimum theta [deg]"),
                    number("ga_optimisation", "structural-mass GA optimum: objective J")), "structural GA optimum"),
+    # the inflow band of the two optima
+    Claim("README.md", r"the GA design lands at ([\d.]+)-([\d.]+) m/s, the robust optimum at ([\d.]+)-([\d.]+) m/s",
+          lambda: (*number("inflow_validation", "touchdown speed band over the validated inflow models, GA design"),
+                   *number("inflow_validation", "touchdown speed band over the validated inflow models, robust optimum")),
+          "the inflow bands"),
+    Claim("docs/reproduction.md", r"the GA design lands at ([\d.]+)-([\d.]+) m/s and the robust optimum of\s+"
+          r"docs/results/robust_design\.json \(which is trained on that model-form uncertainty\) at ([\d.]+)-([\d.]+) m/s",
+          lambda: (*number("inflow_validation", "touchdown speed band over the validated inflow models, GA design"),
+                   *number("inflow_validation", "touchdown speed band over the validated inflow models, robust optimum")),
+          "the inflow bands"),
     # the momentum inflow lands as the paper inflow does
     Claim("README.md", r"with the thesis atmosphere it lands at ([\d.]+) m/s, as the paper inflow does",
           lambda: (number("inflow_validation", "touchdown speed, momentum"),), "momentum touchdown"),

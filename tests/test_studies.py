@@ -635,6 +635,19 @@ def test_bisect_boundary():
         ana.bisect_boundary(lambda x: True, 0.0, 1.0, 1e-3)
 
 
+@pytest.mark.parametrize("knee", [0.32, 0.5])
+def test_cdr_knee_lambda_finds_the_bend_of_the_curve(knee):
+    """A curve flat above ``knee`` and steep below it, with a rise to its maximum at the left (the
+    shape of figs. 6 and 16), samples in any order: the knee is found to the sampling step; the
+    a_v-rise lambda it replaces in the figures is not needed for it."""
+    lam = np.linspace(0.02, 1.5, 741)                 # step 0.002
+    cdr = np.where(lam < knee, 0.2 + 4.0 * (knee - lam), 0.2 - 0.05 * (lam - knee))
+    cdr = np.where(lam < 0.07, cdr[np.searchsorted(lam, 0.07)] * lam / 0.07, cdr)   # the rise to the maximum
+    order = np.random.default_rng(1).permutation(lam.size)
+    assert ana.cdr_knee_lambda(lam[order], cdr[order]) == pytest.approx(knee, abs=0.003)
+    assert ana.cdr_knee_lambda(lam[:2], cdr[:2]) is None
+
+
 def test_write_results_is_plain_json(tmp_path):
     p = write_results(tmp_path / "r.json", "s", dict(a=np.int64(2)),
                          dict(x=np.array([1.0, np.nan]), t=(1, 2), f=np.float32(0.5), b=np.bool_(True)))

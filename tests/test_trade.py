@@ -282,3 +282,9 @@ def test_trade_notebook_rejects_bad_parameters(tmp_path):
                                    kernel_name="python3", cwd=str(tmp_path), progress_bar=False)
     assert exc.value.ename == "ParameterError" and "ringsail" in str(exc.value.evalue)
     assert not (tmp_path / "r.json").exists()
+
+
+def test_band_text_gives_the_range_and_its_count():
+    assert tr.band_text([8.4846, 9.4601, 8.55]) == " (8.48-9.46 over 3 inflow models)"
+    assert tr.band_text([8.48], ".2f") == "" and tr.band_text([None, 8.48]) == ""
+    assert tr.band_text([0.53, 0.42], ".2f", "models") == " (0.42-0.53 over 2 models)"

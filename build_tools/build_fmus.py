@@ -7,6 +7,11 @@ writes
 
 * ``fmus/{atmosphere,rotor,body}.fmu``       FMI 2.0 Co-Simulation,
 * ``fmus/fmi3/{atmosphere,rotor,body}.fmu``  FMI 3.0 Co-Simulation, from the same C,
+* ``fmus/controller.fmu``, ``fmus/fmi3/controller.fmu``  the closed-loop flare controller: the
+                                             casadi-generated period ``ctrl_generated.c``
+                                             (:mod:`autorotation.control.closed_loop.loop_codegen`, with
+                                             the nominal optimal flare's schedule) under
+                                             ``fmu_controller.c``,
 * ``fmus/descent.fmu``, ``fmus/fmi3/descent.fmu``  the whole descent in C (no Python): the compiled
                                              descent ``ar_descent*.c`` under ``fmu_descent.c``
                                              (``build_descent_fmu.py`` builds these two alone).
@@ -80,8 +85,10 @@ DESCENT = "descent"  # descent.fmu: the compiled descent (ar_descent*.c) in C, n
 # kernel files a model needs beyond KERNEL_SOURCES, and its compiler definitions (descent.fmu runs
 # the compiled descent on the calling thread: no pthreads, so no libpthread needed on old glibc;
 # the model, its integrators, its table and the kept-steps API, not the batch)
+CONTROLLER = "controller"  # controller.fmu: the closed loop's controller (ctrl_generated.c, loop_codegen.py)
 MODEL_SOURCES = {DESCENT: ("ar_descent.c", "ar_descent_model.c", "ar_integrators.c", "ar_table.c", "ar_kept.c",
-                           "ar_descent_internal.h", "ar_rk45.h", "ar_rosenbrock.h")}
+                           "ar_descent_internal.h", "ar_rk45.h", "ar_rosenbrock.h"),
+                 CONTROLLER: ("ctrl_generated.c", "ctrl_generated.h")}
 MODEL_DEFINES = {DESCENT: ["-DAR_NO_THREADS"]}
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-fvisibility=hidden", "-Wall"]
 # the oldest macOS the darwin binaries load on (LC_VERSION_MIN_MACOSX / LC_BUILD_VERSION minos; zig's
@@ -414,22 +421,31 @@ def common_objects(kernel: Path, pool) -> dict:
     return out
 
 
-def write_kernel(directory: Path) -> Path:
+def write_kernel(directory: Path, controller: bool = False) -> Path:
+    """The native kernel in ``directory``; with ``controller`` also controller.fmu's generated period
+    (solving the nominal optimal flare for its schedule)."""
     from autorotation.native import codegen
 
     codegen.write_kernel(directory)
+    if controller:
+        from autorotation.control.closed_loop import loop_codegen
+
+        loop_codegen.write(directory)
     return directory
 
 
-def build_all(out_dir: Path, verbose: bool = True, descent: bool = True, components: bool = True) -> list[Path]:
-    """The six native component FMUs (``components``), then descent.fmu, FMI 2.0 and 3.0 (``descent``)."""
+def build_all(out_dir: Path, verbose: bool = True, descent: bool = True, components: bool = True,
+              controller: bool = True) -> list[Path]:
+    """The six native component FMUs (``components``), descent.fmu (``descent``) and controller.fmu
+    (``controller``), FMI 2.0 and 3.0."""
     out_dir = Path(out_dir)
     built = []
     t0 = time.perf_counter()
-    names = (COMPONENTS if components else ()) + ((DESCENT,) if descent else ())
+    names = (COMPONENTS if components else ()) + ((DESCENT,) if descent else ()) + \
+        ((CONTROLLER,) if controller else ())
     with tempfile.TemporaryDirectory(prefix="build_fmus_kernel_") as k, \
             concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
-        kernel = write_kernel(Path(k))
+        kernel = write_kernel(Path(k), controller=CONTROLLER in names)
         common = common_objects(kernel, pool)
         for version in (2, 3):
             for c in names:
@@ -463,7 +479,7 @@ def render_docs(text: str) -> str:
     ``<!-- END GENERATED: ... -->``) rendered from native_spec, the source of the model descriptions."""
     from autorotation.fmi import native_spec
 
-    for c in native_spec.COMPONENTS + (native_spec.DESCENT,):
+    for c in native_spec.COMPONENTS + (native_spec.DESCENT, native_spec.CONTROLLER):
         pat = re.compile(rf"(<!-- BEGIN GENERATED: variables-{c} -->\n).*?(<!-- END GENERATED: variables-{c} -->)", re.S)
         if not pat.search(text):
             raise SystemExit(f"docs/fmi.md has no block variables-{c} (add the BEGIN/END GENERATED markers)")
@@ -477,6 +493,8 @@ def main(argv=None) -> int:
                         help="output directory (with --check: the directory to check), default fmus/")
     parser.add_argument("--check", action="store_true",
                         help="rebuild into a temporary directory and exit 1 if --out is stale")
+    parser.add_argument("--only", choices=("components", "descent", "controller"),
+                        help="build only these FMUs (not with --check)")
     args = parser.parse_args(argv)
     t0 = time.perf_counter()
     if args.check:
@@ -490,7 +508,11 @@ def main(argv=None) -> int:
             return 1
         print(f"{args.out}: up to date ({time.perf_counter() - t0:.1f} s)")
         return 0
-    build_all(args.out)
+    if args.only:
+        build_all(args.out, components=args.only == "components", descent=args.only == "descent",
+                  controller=args.only == "controller")
+    else:
+        build_all(args.out)
     DOC.write_text(render_docs(DOC.read_text()))
     print(f"total {time.perf_counter() - t0:.1f} s")
     return 0

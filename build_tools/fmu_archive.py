@@ -21,7 +21,8 @@ from pathlib import Path
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 GUID_NAMESPACE = uuid.UUID("6f0c3d64-5b0e-4d8e-9a55-2a7c1f3e9b10")  # fixed: guid = uuid5(this, content)
 
-# unit name -> SI base-unit exponents (FMI 2.0 <BaseUnit>)
+DEG = math.pi / 180.0
+# unit name -> SI base-unit exponents (FMI 2.0 <BaseUnit>) and the factor to SI where not 1
 UNITS = {
     "1": {}, "s": {"s": 1}, "m": {"m": 1}, "m2": {"m": 2}, "m/s": {"m": 1, "s": -1},
     "m/s2": {"m": 1, "s": -2}, "kg": {"kg": 1}, "kg/m3": {"kg": 1, "m": -3},
@@ -31,6 +32,11 @@ UNITS = {
     "rad": {"rad": 1}, "rad/s": {"rad": 1, "s": -1}, "rad/s2": {"rad": 1, "s": -2},
     "kg/m4": {"kg": 1, "m": -4}, "N/s": {"kg": 1, "m": 1, "s": -3}, "N.s/m": {"kg": 1, "s": -1},
     "N/m": {"kg": 1, "s": -2}, "N.m/rad": {"kg": 1, "m": 2, "s": -2, "rad": -1},
+    # controller.fmu (the closed loop's figures as its datasheets and tuning state them)
+    "Hz": {"s": -1}, "1/s": {"s": -1}, "1/s2": {"s": -2}, "deg": {"rad": 1, "factor": DEG},
+    "deg/s": {"rad": 1, "s": -1, "factor": DEG}, "deg.s/m": {"rad": 1, "s": 1, "m": -1, "factor": DEG},
+    "deg.s2/m": {"rad": 1, "s": 2, "m": -1, "factor": DEG},
+    "m/s2/sqrt(Hz)": None,   # m s^-3/2: not integer exponents, so no <BaseUnit>
 }
 BASE_UNIT_ORDER = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
 DISPLAY_UNITS = {"rad": ("deg", 180.0 / math.pi)}  # unit -> (display unit, factor); set on variables
@@ -41,7 +47,11 @@ def unit_definitions(used_units) -> ET.Element:
     for unit in sorted(used_units):
         u = ET.SubElement(units, "Unit", name=unit)
         exps = UNITS[unit]
-        ET.SubElement(u, "BaseUnit", {k: str(exps[k]) for k in BASE_UNIT_ORDER if k in exps})
+        if exps is not None:
+            attrs = {k: str(exps[k]) for k in BASE_UNIT_ORDER if k in exps}
+            if "factor" in exps:
+                attrs["factor"] = f"{exps['factor']:.17g}"
+            ET.SubElement(u, "BaseUnit", attrs)
         if unit in DISPLAY_UNITS:
             du, factor = DISPLAY_UNITS[unit]
             ET.SubElement(u, "DisplayUnit", name=du, factor=f"{factor:.16g}")

@@ -169,14 +169,17 @@ class FmuSet:
         self.comp = {}
 
     def setup(self, design, scenario, coupling: str, input_hook=None, stop_time=None,
-              internal_step=None) -> dict:
+              internal_step=None, overrides=None) -> dict:
         """Set the parameters of ``design`` in ``scenario``, initialise the FMUs at t = 0, wire
         them (``coupling`` "gs" or "pc") and return the initial coupling cache (h, v, omega, ...;
-        rho, mu, g NaN until the atmosphere has been evaluated)."""
+        rho, mu, g NaN until the atmosphere has been evaluated).  ``overrides``: {component:
+        {name: value}} set after those (e.g. the rotor's omega0 of a start in mid-descent)."""
         import math
 
         values = parameter_values(design, scenario, {n: c.vars for n, c in self.comp.items()},
                                   internal_step=internal_step, deploy_by_input=True)
+        for cname, params in (overrides or {}).items():
+            values[cname].update(params)
         for cname, params in values.items():
             for name, value in params.items():
                 self.comp[cname].set(name, value)

@@ -24,6 +24,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+DEG = math.pi / 180.0   # rad per degree: x * DEG is math.radians(x) bit for bit (CPython's degToRad)
 
 def check_numbers(spec, nonnegative=True, skip=()):
     """ValueError naming the first field of the dataclass ``spec`` (not in ``skip``, not a tuple)
@@ -55,12 +56,17 @@ class ActuatorSpec:
             raise ValueError(f"theta_min_deg ({self.theta_min_deg:g}) must be < theta_max_deg "
                              f"({self.theta_max_deg:g})")
 
-    def params(self, dt: float) -> dict:
-        """The step's constants for the period dt (rad, rad per step)."""
-        alpha = 1.0 if self.bandwidth_hz == 0 else 1.0 - math.exp(-2.0 * math.pi * self.bandwidth_hz * dt)
-        step = math.inf if self.rate_limit_deg_s == 0 else math.radians(self.rate_limit_deg_s) * dt
-        return dict(alpha=alpha, max_step=step, half_deadband=0.5 * math.radians(self.deadband_deg),
-                    lo=math.radians(self.theta_min_deg), hi=math.radians(self.theta_max_deg))
+    def params(self, dt: float, xp=None) -> dict:
+        """The step's constants for the period dt (rad, rad per step); ``xp`` None: numbers (math),
+        else a namespace with exp and where (the generated C: the fields may be casadi symbols)."""
+        if xp is None:
+            alpha = 1.0 if self.bandwidth_hz == 0 else 1.0 - math.exp(-2.0 * math.pi * self.bandwidth_hz * dt)
+            step = math.inf if self.rate_limit_deg_s == 0 else self.rate_limit_deg_s * DEG * dt
+        else:
+            alpha = xp.where(self.bandwidth_hz == 0, 1.0, 1.0 - xp.exp(-2.0 * math.pi * self.bandwidth_hz * dt))
+            step = xp.where(self.rate_limit_deg_s == 0, math.inf, self.rate_limit_deg_s * DEG * dt)
+        return dict(alpha=alpha, max_step=step, half_deadband=0.5 * (self.deadband_deg * DEG),
+                    lo=self.theta_min_deg * DEG, hi=self.theta_max_deg * DEG)
 
 
 NOMINAL = ActuatorSpec()

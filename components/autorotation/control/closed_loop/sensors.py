@@ -80,9 +80,10 @@ class SensorSpec:
                        accel_noise_density=self.accel_noise_density * grade,
                        accel_bias_m_s2=self.accel_bias_m_s2 * grade, omega_noise=self.omega_noise * grade)
 
-    def accel_sigma(self, dt_s: float) -> float:
-        """White-noise standard deviation (m/s^2) of one accelerometer sample at the rate 1/dt."""
-        return self.accel_noise_density * math.sqrt(0.5 / dt_s)
+    def accel_sigma(self, dt_s: float, xp=math) -> float:
+        """White-noise standard deviation (m/s^2) of one accelerometer sample at the rate 1/dt
+        (``xp``: the namespace of sqrt, math for numbers, casadi for the generated C)."""
+        return self.accel_noise_density * xp.sqrt(0.5 / dt_s)
 
 
 NOMINAL = SensorSpec()
@@ -102,9 +103,9 @@ def altimeter(h_delayed, bias, noise_unit, lost, spec: SensorSpec, xp=np):
     return z, xp.logical_and(xp.logical_not(lost), h_delayed <= spec.alt_range_m)
 
 
-def accelerometer(specific_force, bias, noise_unit, spec: SensorSpec, dt_s: float):
+def accelerometer(specific_force, bias, noise_unit, spec: SensorSpec, dt_s: float, xp=math):
     """Reading (m/s^2) of the specific force along the rotor axis (module docstring)."""
-    return specific_force + bias + spec.accel_sigma(dt_s) * noise_unit
+    return specific_force + bias + spec.accel_sigma(dt_s, xp) * noise_unit
 
 
 def rotor_speed(omega, noise_unit, spec: SensorSpec):

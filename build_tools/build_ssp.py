@@ -1,7 +1,14 @@
 #!/usr/bin/env python
-"""Build fmus/descent.ssp: the descent system (atmosphere + rotor + body FMUs) as an SSP 1.0 package.
+"""Build fmus/descent.ssp: the descent system (atmosphere + rotor + body FMUs) as an SSP 1.0 package;
+with --closed-loop fmus/closed_loop.ssp: the same three and controller.fmu in the loop.
 
-    python build_tools/build_ssp.py [--fmus fmus] [--out fmus/descent.ssp]
+    python build_tools/build_ssp.py [--fmus fmus] [--out fmus/descent.ssp] [--closed-loop]
+
+closed_loop.ssp: the nominal sample of the in-process closed loop (control/closed_loop/simulate.py):
+from the no-flare descent's state at 50 m (body h0, v0; rotor omega0, t_deploy 0), controller.fmu's
+tracking law with its nominal sensors and servo, 50 Hz (one 0.02 s communication step per control
+period), 0 .. 30 s; besides the connections below, body.h, body.v, body.a_v, atmosphere.g and
+rotor.omega -> controller.h, v, a_v, g, omega, and controller.theta -> rotor.theta.
 
 The archive holds ``SystemStructure.ssd`` and the three FMUs under ``resources/``.  The SSD
 declares each component's connectors (types and units from the FMUs' model descriptions), the
@@ -125,6 +132,19 @@ CONNECTIONS = [  # (start element, start connector, end element, end connector)
     ("rotor", "rotor_deployed", "body", "rotor_deployed"),  # Boolean: the deployment as an event
     ("rotor", "deployment_time", "body", "deployment_time"),
 ]
+# closed_loop.ssp (issue 28): controller.fmu wired in, commanding the collective from the body's state
+CONTROLLER = "controller"
+CLOSED_LOOP_CONNECTIONS = [
+    ("body", "h", CONTROLLER, "h"),
+    ("body", "v", CONTROLLER, "v"),
+    ("body", "a_v", CONTROLLER, "a_v"),
+    ("atmosphere", "g", CONTROLLER, "g"),
+    ("rotor", "omega", CONTROLLER, "omega"),
+    (CONTROLLER, "theta", "rotor", "theta"),
+]
+CLOSED_LOOP_START_M = 50.0   # the in-process loop's start (control/closed_loop/simulate.py)
+CLOSED_LOOP_LAW = "tracking"
+CLOSED_LOOP_STOP, CLOSED_LOOP_STEP = 30.0, 0.02   # one communication step per control period (50 Hz)
 STOP_TIME = 400.0
 BASE_STEP = 0.05
 BASE_UNITS = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")  # SSP/FMI BaseUnit exponent order
@@ -225,25 +245,51 @@ def bindings(variables: dict, design: Design, scenario: Scenario) -> dict:
     return out
 
 
-def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = SSP_SCENARIO) -> bytes:
+def closed_loop_case(variables: dict, design: Design = Design()) -> tuple:
+    """(scenario, extra bindings) of closed_loop.ssp: the nominal sample of the in-process loop --
+    the no-flare descent's state at CLOSED_LOOP_START_M (h, v, omega), the rotor deployed from t = 0
+    at that omega, controller.fmu's CLOSED_LOOP_LAW with the nominal sensors and servo."""
+    from autorotation.fmi.closed_loop_cosim import start_state
+    from autorotation.fmi.controller_spec import LAW_NAMES
+
+    st = start_state(design, Scenario(), CLOSED_LOOP_START_M)
+    sc = Scenario(h0_m=float(st["h"]), v0_m_s=float(st["v"]), t_deploy_s=0.0)
+    extra = {"rotor": {"omega0": float(st["omega"])},
+             CONTROLLER: {"law": LAW_NAMES.index(CLOSED_LOOP_LAW), "theta_design": float(design.theta_rad)}}
+    return sc, extra
+
+
+def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = SSP_SCENARIO,
+              closed_loop: bool = False) -> bytes:
+    """SystemStructure.ssd of descent.ssp, or with ``closed_loop`` of closed_loop.ssp (controller.fmu
+    wired in, :func:`closed_loop_case`; ``scenario`` then unused)."""
     for prefix, ns in (("ssd", SSD_NS), ("ssc", SSC_NS), ("ssv", SSV_NS), ("osp", OSP_NS),
                        ("oms", OMS_NS)):
         ET.register_namespace(prefix, ns)
-    mds = {c: read_model_description(str(fmu_dir / f"{c}.fmu")) for c in COMPONENTS}
+    names = COMPONENTS + ((CONTROLLER,) if closed_loop else ())
+    mds = {c: read_model_description(str(fmu_dir / f"{c}.fmu")) for c in names}
     variables = {c: {v.name: v for v in md.modelVariables} for c, md in mds.items()}
-    params = bindings(variables, design, scenario)
+    extra = {}
+    if closed_loop:
+        scenario, extra = closed_loop_case(variables, design)
+    params = bindings({c: variables[c] for c in COMPONENTS}, design, scenario)
+    for c, values in extra.items():
+        params.setdefault(c, {}).update(values)
+    connections_ = CONNECTIONS + (CLOSED_LOOP_CONNECTIONS if closed_loop else [])
     used = {}
-    for a, ao, b, bi in CONNECTIONS:
+    for a, ao, b, bi in connections_:
         used.setdefault(a, set()).add(ao)
         used.setdefault(b, set()).add(bi)
 
-    root = ET.Element(_q(SSD_NS, "SystemStructureDescription"), version="1.0", name="descent")
-    system = ET.SubElement(root, _q(SSD_NS, "System"), name="descent",
-                           description="axial autorotative descent: atmosphere, rotor, body "
-                                       "(GA design from 2500 m, 5 % heavier, deployed at 4 s, "
-                                       "no flare)")
+    name = "closed_loop" if closed_loop else "descent"
+    root = ET.Element(_q(SSD_NS, "SystemStructureDescription"), version="1.0", name=name)
+    system = ET.SubElement(root, _q(SSD_NS, "System"), name=name, description=(
+        f"closed-loop flare: atmosphere, rotor, body and controller ({CLOSED_LOOP_LAW} law, nominal sensors "
+        f"and servo) from the no-flare descent at {CLOSED_LOOP_START_M:g} m" if closed_loop else
+        "axial autorotative descent: atmosphere, rotor, body (GA design from 2500 m, 5 % heavier, "
+        "deployed at 4 s, no flare)"))
     elements = ET.SubElement(system, _q(SSD_NS, "Elements"))
-    for c in element_order(fmu_dir):
+    for c in element_order(fmu_dir) + ([CONTROLLER] if closed_loop else []):
         comp = ET.SubElement(elements, _q(SSD_NS, "Component"), name=c,
                              type="application/x-fmu-sharedlibrary", source=f"resources/{c}.fmu")
         conns = ET.SubElement(comp, _q(SSD_NS, "Connectors"))
@@ -253,7 +299,7 @@ def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = SSP
             con = ET.SubElement(conns, _q(SSD_NS, "Connector"), name=v.name, kind=v.causality)
             attrs = {"unit": v.unit} if v.type == "Real" and getattr(v, "unit", None) else {}
             ET.SubElement(con, _q(SSC_NS, TYPE_TAG[v.type]), attrs)
-        if params[c]:
+        if params.get(c):
             pbs = ET.SubElement(comp, _q(SSD_NS, "ParameterBindings"))
             pb = ET.SubElement(pbs, _q(SSD_NS, "ParameterBinding"))
             pvs = ET.SubElement(pb, _q(SSD_NS, "ParameterValues"))
@@ -264,7 +310,7 @@ def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = SSP
                 p = ET.SubElement(plist, _q(SSV_NS, "Parameter"), name=name)
                 ET.SubElement(p, _q(SSV_NS, tag), value=_value(tag, value))
     connections = ET.SubElement(system, _q(SSD_NS, "Connections"))
-    for a, ao, b, bi in CONNECTIONS:
+    for a, ao, b, bi in connections_:
         for comp, name in ((a, ao), (b, bi)):
             if name not in variables[comp]:
                 raise SystemExit(f"{comp}.fmu has no variable {name!r}")
@@ -277,27 +323,29 @@ def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = SSP
                             type="org.openmodelica")
     sim_info = ET.SubElement(ET.SubElement(sys_ann, _q(OMS_NS, "Annotations")),
                              _q(OMS_NS, "SimulationInformation"))
+    step, stop = (CLOSED_LOOP_STEP, CLOSED_LOOP_STOP) if closed_loop else (BASE_STEP, STOP_TIME)
     ET.SubElement(sim_info, _q(OMS_NS, "FixedStepMaster"), description="oms-ma",
-                  stepSize=f"{BASE_STEP:g}", relativeTolerance="0.0001")
+                  stepSize=f"{step:g}", relativeTolerance="0.0001")
     units = ET.SubElement(root, _q(SSD_NS, "Units"))  # SSP 1.0 order: System, Units, DefaultExperiment
     for name, exponents in sorted(unit_definitions(mds, used).items()):
         u = ET.SubElement(units, _q(SSC_NS, "Unit"), name=name)
         ET.SubElement(u, _q(SSC_NS, "BaseUnit"), exponents)
     experiment = ET.SubElement(root, _q(SSD_NS, "DefaultExperiment"), startTime="0",
-                               stopTime=f"{STOP_TIME:g}")
+                               stopTime=f"{stop:g}")
     annotations = ET.SubElement(experiment, _q(SSD_NS, "Annotations"))
     ann = ET.SubElement(annotations, _q(SSC_NS, "Annotation"), type="com.opensimulationplatform")
     alg = ET.SubElement(ann, _q(OSP_NS, "Algorithm"))
-    ET.SubElement(alg, _q(OSP_NS, "FixedStepAlgorithm"), baseStepSize=f"{BASE_STEP:g}")
+    ET.SubElement(alg, _q(OSP_NS, "FixedStepAlgorithm"), baseStepSize=f"{step:g}")
     ET.indent(root, space="  ")
     return ET.tostring(root, encoding="UTF-8", xml_declaration=True) + b"\n"
 
 
-def build_ssp(fmu_dir: Path = ROOT / "fmus", out: Path | None = None) -> Path:
+def build_ssp(fmu_dir: Path = ROOT / "fmus", out: Path | None = None, closed_loop: bool = False) -> Path:
+    """fmus/descent.ssp, or with ``closed_loop`` fmus/closed_loop.ssp (controller.fmu wired in)."""
     fmu_dir = Path(fmu_dir)
-    out = Path(out) if out is not None else fmu_dir / "descent.ssp"
-    entries = {"SystemStructure.ssd": build_ssd(fmu_dir)}
-    for c in COMPONENTS:
+    out = Path(out) if out is not None else fmu_dir / ("closed_loop.ssp" if closed_loop else "descent.ssp")
+    entries = {"SystemStructure.ssd": build_ssd(fmu_dir, closed_loop=closed_loop)}
+    for c in COMPONENTS + ((CONTROLLER,) if closed_loop else ()):
         entries[f"resources/{c}.fmu"] = (fmu_dir / f"{c}.fmu").read_bytes()
     _write_zip(out, entries)  # sorted, fixed timestamps: byte-identical rebuilds
     return out
@@ -306,9 +354,12 @@ def build_ssp(fmu_dir: Path = ROOT / "fmus", out: Path | None = None) -> Path:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--fmus", type=Path, default=ROOT / "fmus", help="directory of the component FMUs")
-    p.add_argument("--out", type=Path, default=None, help="output .ssp (default FMUS/descent.ssp)")
+    p.add_argument("--out", type=Path, default=None,
+                   help="output .ssp (default FMUS/descent.ssp, with --closed-loop FMUS/closed_loop.ssp)")
+    p.add_argument("--closed-loop", action="store_true",
+                   help="build closed_loop.ssp: the three FMUs and controller.fmu (issue 28)")
     a = p.parse_args(argv)
-    path = build_ssp(a.fmus, a.out)
+    path = build_ssp(a.fmus, a.out, closed_loop=a.closed_loop)
     print(f"built {path} ({path.stat().st_size / 1e6:.2f} MB)")
     return 0
 

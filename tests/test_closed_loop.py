@@ -216,3 +216,25 @@ def test_cli_bad_input_exits_2_with_one_line(argv, typed, capsys):
     assert e.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and typed in err[0]
+
+
+# ------------------------------------------------------------------ through controller.fmu
+def test_tracking_through_controller_fmu_and_our_master_lands_as_in_process(flare):
+    """controller.fmu (perfect sensors, ideal servo) commanding rotor.fmu through our master's
+    Gauss-Seidel coupling (autorotation.fmi.closed_loop_cosim) lands within issue 28's 0.05 m/s of
+    the in-process loop, with the same peak g to 0.05 g (measured: 0.0292 against 0.0370 m/s,
+    0.485 against 0.487 g; the FMU holds each period's servo position where the in-process plant
+    ramps to it)."""
+    from autorotation.fmi.closed_loop_cosim import simulate_closed_loop_cosim
+    from autorotation.fmi.fmu_set import default_fmu_dir
+
+    if not (default_fmu_dir() / "controller.fmu").is_file():
+        pytest.skip("fmus/controller.fmu not built (python build_tools/build_fmus.py --only controller)")
+    ideal = dict(perfect_sensors=True, servo_rate_limit=act.IDEAL.rate_limit_deg_s,
+                 servo_bandwidth=act.IDEAL.bandwidth_hz, servo_deadband=act.IDEAL.deadband_deg,
+                 servo_theta_min=act.IDEAL.theta_min_deg, servo_theta_max=act.IDEAL.theta_max_deg)
+    ip = simulate_closed_loop(make_controller("tracking", flare=flare), n=1, **PERFECT)
+    co = simulate_closed_loop_cosim("tracking", controller_parameters=ideal)
+    assert co["landed"] and ip.landed[0]
+    assert co["touchdown_speed_m_s"] == pytest.approx(ip.touchdown_speed_m_s[0], abs=0.05)
+    assert co["peak_g"] == pytest.approx(ip.peak_g[0], abs=0.05)

@@ -947,3 +947,79 @@ def test_fmutool_check_catches_a_broken_model_description(tmp_path):
     r = subprocess.run([*_fmutool(), "-input", str(broken), "-check"], capture_output=True, text=True,
                        timeout=120)
     assert r.returncode != 0 and "error" in (r.stdout + r.stderr).lower()
+
+
+# --- closed_loop.ssp (issue 28): controller.fmu in the loop, in OMSimulator ----------------------
+OMS_CLOSED_LOOP_SCRIPT = textwrap.dedent("""
+    import ctypes, json, sys
+    lib = ctypes.CDLL(sys.argv[1])
+    c, d, b = ctypes.c_char_p, ctypes.c_double, ctypes.c_bool
+    lib.oms_setTempDirectory(b"oms-tmp")
+    lib.oms_setLogFile(b"oms.log")
+    cref = c()
+    assert lib.oms_importFile(sys.argv[2].encode(), ctypes.byref(cref)) == 0, "oms_importFile failed"
+    model = cref.value
+    sysname = model + b"." + model
+    for spec in sys.argv[3:]:   # kind:component.variable=value before instantiation
+        kind, rest = spec.split(":", 1)
+        name, value = rest.split("=")
+        ref = sysname + b"." + name.encode()
+        ok = {"r": lambda: lib.oms_setReal(ref, d(float(value))), "i": lambda: lib.oms_setInteger(ref, ctypes.c_int(int(value))),
+              "b": lambda: lib.oms_setBoolean(ref, b(value == "1"))}[kind]()
+        assert ok == 0, name
+    assert lib.oms_instantiate(model) == 0, "oms_instantiate failed"
+    assert lib.oms_initialize(model) == 0, "oms_initialize failed"
+    val, flag = d(), b()
+    t = 0.0
+    while t < 30.0:
+        t += 0.5
+        assert lib.oms_stepUntil(model, d(t)) == 0, f"oms_stepUntil({t}) failed"
+        assert lib.oms_getBoolean(sysname + b".body.touched_down", ctypes.byref(flag)) == 0
+        if flag.value:
+            break
+    out = dict(landed=bool(flag.value))
+    for key, var in (("touchdown_speed_m_s", b"body.touchdown_speed"), ("touchdown_time_s", b"body.touchdown_time")):
+        assert lib.oms_getReal(sysname + b"." + var, ctypes.byref(val)) == 0, var
+        out[key] = val.value
+    lib.oms_terminate(model)
+    lib.oms_delete(model)
+    print("RESULT", json.dumps(out), flush=True)
+""")
+
+
+def test_omsimulator_runs_the_closed_loop_ssp_like_our_master(tmp_path):
+    """closed_loop.ssp in OMSimulator's C API: no error, no algebraic loop (controller.theta depends
+    on the states h, v, omega only), and with perfect sensors and an ideal servo (set through the
+    API) the tracking flare lands within 0.005 m/s and 0.05 s of controller.fmu under our master
+    (measured: 0.029281 against 0.029199 m/s, 7.52925 against 7.52932 s); with the SSP's nominal
+    sensors it lands too, under 2 m/s (0.496 m/s at seed 0)."""
+    import json
+
+    from autorotation.control.closed_loop import actuator as act
+    from autorotation.fmi.closed_loop_cosim import simulate_closed_loop_cosim
+
+    ssp = FMUS / "closed_loop.ssp"
+    found = _omsimulator_prefix()
+    if found is None:
+        pytest.skip(INSTALL_OMS)
+    if not ssp.is_file():
+        pytest.skip("fmus/closed_loop.ssp not built (python build_tools/build_ssp.py --closed-loop)")
+    ideal = dict(perfect_sensors=True, servo_rate_limit=act.IDEAL.rate_limit_deg_s,
+                 servo_bandwidth=act.IDEAL.bandwidth_hz, servo_deadband=act.IDEAL.deadband_deg,
+                 servo_theta_min=act.IDEAL.theta_min_deg, servo_theta_max=act.IDEAL.theta_max_deg)
+    args = [f"{'b' if isinstance(v, bool) else 'r'}:controller.{k}={int(v) if isinstance(v, bool) else v}"
+            for k, v in ideal.items()]
+    runs = {}
+    for case, extra in (("ideal", args), ("nominal", [])):
+        r = subprocess.run([sys.executable, "-c", OMS_CLOSED_LOOP_SCRIPT, str(found[1]), str(ssp), *extra],
+                           capture_output=True, text=True, timeout=600, cwd=tmp_path)
+        log = (tmp_path / "oms.log").read_text(errors="replace") if (tmp_path / "oms.log").exists() else ""
+        text = log + r.stdout + r.stderr
+        assert r.returncode == 0, text[-3000:]
+        assert "error:" not in text.lower() and "alg. loop" not in text.lower()
+        runs[case] = json.loads([x for x in r.stdout.splitlines() if x.startswith("RESULT ")][-1][7:])
+    ours = simulate_closed_loop_cosim("tracking", controller_parameters=ideal)
+    assert runs["ideal"]["landed"] and runs["nominal"]["landed"]
+    assert runs["ideal"]["touchdown_speed_m_s"] == pytest.approx(ours["touchdown_speed_m_s"], abs=0.005)
+    assert runs["ideal"]["touchdown_time_s"] == pytest.approx(ours["touchdown_time_s"], abs=0.05)
+    assert 0.0 < runs["nominal"]["touchdown_speed_m_s"] < 2.0

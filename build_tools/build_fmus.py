@@ -7,11 +7,8 @@ writes
 
 * ``fmus/{atmosphere,rotor,body}.fmu``       FMI 2.0 Co-Simulation,
 * ``fmus/fmi3/{atmosphere,rotor,body}.fmu``  FMI 3.0 Co-Simulation, from the same C,
-* ``fmus/controller.fmu``, ``fmus/fmi3/controller.fmu``  the closed-loop flare controller: the
-                                             casadi-generated period ``ctrl_generated.c``
-                                             (:mod:`autorotation.control.closed_loop.loop_codegen`, with
-                                             the nominal optimal flare's schedule) under
-                                             ``fmu_controller.c``,
+* ``fmus/controller.fmu``, ``fmus/fmi3/controller.fmu``  the closed-loop flare controller: the casadi-generated
+                                             period ``ctrl_generated.c`` (``loop_codegen.py``) under ``fmu_controller.c``,
 * ``fmus/descent.fmu``, ``fmus/fmi3/descent.fmu``  the whole descent in C (no Python): the compiled
                                              descent ``ar_descent*.c`` under ``fmu_descent.c``
                                              (``build_descent_fmu.py`` builds these two alone).
@@ -54,7 +51,6 @@ reproducible_numpy.pin()
 import argparse
 import concurrent.futures
 import hashlib
-import re
 import shutil
 import struct
 import subprocess
@@ -68,6 +64,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
+from fmi_doc_tables import DOC, render_docs  # noqa: E402
 from fmu_archive import (DISPLAY_UNITS, GUID_NAMESPACE, _serialize, _write_zip,  # noqa: E402
                          type_definitions, unit_definitions)
 
@@ -146,7 +143,7 @@ def model_description(component: str, fmi_version: int, token: str, sources: lis
     """modelDescription.xml of one native FMU (see the module docstring of native_spec)."""
     import autorotation
     import casadi
-    from autorotation.fmi.native_spec import DEFAULT_EXPERIMENTS, DESCRIPTIONS, MODEL_IDENTIFIERS, variables
+    from fmu_specs import DEFAULT_EXPERIMENTS, DESCRIPTIONS, MODEL_IDENTIFIERS, variables
 
     vars_ = variables(component)
     mid = MODEL_IDENTIFIERS[component]
@@ -252,7 +249,7 @@ def initial_dependencies(v, vars_) -> list:
 
 def model_header(component: str, token: str) -> str:
     """fmu_model.h: the value references, the variable table (with start values) and the token."""
-    from autorotation.fmi.native_spec import variables
+    from fmu_specs import variables
 
     vars_ = variables(component)
     types = {"Real": "VT_REAL", "Integer": "VT_INTEGER", "Boolean": "VT_BOOLEAN", "String": "VT_STRING"}
@@ -271,7 +268,7 @@ def model_header(component: str, token: str) -> str:
         s = f'"{v.start}"' if v.type == "String" else "NULL"
         lines.append(f'    {{{v.vr}, "{v.name}", {types[v.type]}, {causes[v.causality]}, {num}, {s}}},')
     lines += ["};", f'const char *const fmu_token = "{token}";']
-    from autorotation.fmi.native_spec import header_constants
+    from fmu_specs import header_constants
 
     consts = header_constants(component)
     if consts:
@@ -346,7 +343,7 @@ def stage_fmu(component: str, fmi_version: int, kernel: Path, work: Path) -> tup
         shutil.copyfile(kernel / name, src / name)
     for name in names[len(kernel_names):]:
         shutil.copyfile(FMI_C / name, src / name)
-    from autorotation.fmi.native_spec import TABLES
+    from fmu_specs import TABLES
 
     entries = {f"sources/{n}": (src / n).read_bytes() for n in names}
     for table in TABLES[component]:
@@ -361,7 +358,7 @@ def stage_fmu(component: str, fmi_version: int, kernel: Path, work: Path) -> tup
     names = sorted(names + ["fmu_model.h"])
     entries["modelDescription.xml"] = _serialize(model_description(component, fmi_version, token, names))
     if fmi_version == 3:
-        from autorotation.fmi.native_spec import MODEL_IDENTIFIERS
+        from fmu_specs import MODEL_IDENTIFIERS
 
         bd = ET.Element("fmiBuildDescription", fmiVersion="3.0")
         cfg = ET.SubElement(bd, "BuildConfiguration", modelIdentifier=MODEL_IDENTIFIERS[component])
@@ -377,7 +374,7 @@ def stage_fmu(component: str, fmi_version: int, kernel: Path, work: Path) -> tup
 
 def build_component(component: str, fmi_version: int, kernel: Path, common: dict, out: Path, pool) -> Path:
     """One FMU; ``common``: {platform: object files of the kernel, the core and the FMI entry points}."""
-    from autorotation.fmi.native_spec import MODEL_IDENTIFIERS
+    from fmu_specs import MODEL_IDENTIFIERS
 
     mid = MODEL_IDENTIFIERS[component]
     model = [f"fmu_{component}.c"] + [n for n in MODEL_SOURCES.get(component, ()) if n.endswith(".c")]
@@ -422,8 +419,7 @@ def common_objects(kernel: Path, pool) -> dict:
 
 
 def write_kernel(directory: Path, controller: bool = False) -> Path:
-    """The native kernel in ``directory``; with ``controller`` also controller.fmu's generated period
-    (solving the nominal optimal flare for its schedule)."""
+    """The native kernel in ``directory``; ``controller``: also controller.fmu's period (loop_codegen)."""
     from autorotation.native import codegen
 
     codegen.write_kernel(directory)
@@ -471,22 +467,6 @@ def check(out_dir: Path) -> list[str]:
     return stale
 
 
-DOC = ROOT / "docs" / "fmi.md"
-
-
-def render_docs(text: str) -> str:
-    """docs/fmi.md with its variable tables (between ``<!-- BEGIN GENERATED: variables-<fmu> -->`` and
-    ``<!-- END GENERATED: ... -->``) rendered from native_spec, the source of the model descriptions."""
-    from autorotation.fmi import native_spec
-
-    for c in native_spec.COMPONENTS + (native_spec.DESCENT, native_spec.CONTROLLER):
-        pat = re.compile(rf"(<!-- BEGIN GENERATED: variables-{c} -->\n).*?(<!-- END GENERATED: variables-{c} -->)", re.S)
-        if not pat.search(text):
-            raise SystemExit(f"docs/fmi.md has no block variables-{c} (add the BEGIN/END GENERATED markers)")
-        text = pat.sub(lambda m: m.group(1) + native_spec.markdown_table(c) + "\n" + m.group(2), text)
-    return text
-
-
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT,
@@ -508,11 +488,8 @@ def main(argv=None) -> int:
             return 1
         print(f"{args.out}: up to date ({time.perf_counter() - t0:.1f} s)")
         return 0
-    if args.only:
-        build_all(args.out, components=args.only == "components", descent=args.only == "descent",
-                  controller=args.only == "controller")
-    else:
-        build_all(args.out)
+    only = {k: args.only in (None, k) for k in ("components", "descent", "controller")}
+    build_all(args.out, **only)
     DOC.write_text(render_docs(DOC.read_text()))
     print(f"total {time.perf_counter() - t0:.1f} s")
     return 0

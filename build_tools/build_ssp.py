@@ -249,8 +249,8 @@ def closed_loop_case(variables: dict, design: Design = Design()) -> tuple:
     """(scenario, extra bindings) of closed_loop.ssp: the nominal sample of the in-process loop --
     the no-flare descent's state at CLOSED_LOOP_START_M (h, v, omega), the rotor deployed from t = 0
     at that omega, controller.fmu's CLOSED_LOOP_LAW with the nominal sensors and servo."""
-    from autorotation.fmi.closed_loop_cosim import start_state
-    from autorotation.fmi.controller_spec import LAW_NAMES
+    from autorotation.control.closed_loop.cosim import start_state
+    from autorotation.control.closed_loop.fmu_spec import LAW_NAMES
 
     st = start_state(design, Scenario(), CLOSED_LOOP_START_M)
     sc = Scenario(h0_m=float(st["h"]), v0_m_s=float(st["v"]), t_deploy_s=0.0)

@@ -996,7 +996,7 @@ def test_omsimulator_runs_the_closed_loop_ssp_like_our_master(tmp_path):
     import json
 
     from autorotation.control.closed_loop import actuator as act
-    from autorotation.fmi.closed_loop_cosim import simulate_closed_loop_cosim
+    from autorotation.control.closed_loop.cosim import simulate_closed_loop_cosim
 
     ssp = FMUS / "closed_loop.ssp"
     found = _omsimulator_prefix()

@@ -19,12 +19,11 @@ from ..physics.atmosphere import get_atmosphere
 from ..physics.body import STAGE_DIAMETER_M, STAGE_LENGTH_M, STAGE_MASS_KG, recovery_mass
 from ..physics.rotor import RotorGeometry
 from ..physics.structure import BladeStructure
-from .controller_spec import controller_variables, header_constants as controller_constants
 from .fmu_variables import Var, input_variable as _i, output_variable as _o, parameter as _p
 from .rotor_flap_spec import flap_constants, flap_variables
 
 MODEL_IDENTIFIERS = {"atmosphere": "AutorotationAtmosphere", "rotor": "AutorotationRotor",
-                     "body": "AutorotationBody", "descent": "DescentCosim", "controller": "FlareController"}
+                     "body": "AutorotationBody", "descent": "DescentCosim"}
 DESCRIPTIONS = {
     "atmosphere": "Atmosphere of the autorotation core (autorotation.physics.atmosphere): density, temperature, "
                   "pressure, viscosity, gravity and speed of sound at height h",
@@ -36,16 +35,12 @@ DESCRIPTIONS = {
                "Python: the compiled descent of the autorotation core (ar_descent.c: Dormand-Prince 5(4) / "
                "ROS34PW2 over the generated model, deployment, flare and touchdown located exactly) run at "
                "initialisation, its dense output sampled at each communication point",
-    "controller": "Closed-loop flare controller of the autorotation core (autorotation.control.closed_loop): "
-                  "altimeter, accelerometer and rotor-speed sensors with seeded noise, bias, latency and "
-                  "dropouts, a steady-state Kalman filter, the control law (step, tracking, decel, open-loop) "
-                  "and the collective servo, one casadi-generated period every 1/rate_hz",
 }
 DEFAULT_EXPERIMENTS = {"atmosphere": (0.0, 1.0, 0.1), "rotor": (0.0, 10.0, 0.05), "body": (0.0, 40.0, 0.1),
-                       "descent": (0.0, 400.0, 0.1), "controller": (0.0, 10.0, 0.02)}
+                       "descent": (0.0, 400.0, 0.1)}
 TABLES = {"atmosphere": ("atmosphere_thesis.bin", "atmosphere_isa.bin"),
           "rotor": ("polar.bin", "polar_naca0015.bin"), "body": (),
-          "descent": ("polar.bin", "atmosphere_thesis.bin", "atmosphere_isa.bin"), "controller": ()}
+          "descent": ("polar.bin", "atmosphere_thesis.bin", "atmosphere_isa.bin")}
 
 
 def header_constants(component: str) -> dict:
@@ -53,8 +48,6 @@ def header_constants(component: str) -> dict:
     ``#define FMU_<NAME> value`` (descent: the scenario's defaults, so the C and the core agree)."""
     if component == "rotor":
         return flap_constants()
-    if component == "controller":
-        return controller_constants()
     if component != "descent":
         return {}
     from ..native.descent import T_MAX_S
@@ -348,8 +341,6 @@ def variables(component: str) -> list[Var]:
         ]
     if component == "descent":
         return descent_variables()
-    if component == "controller":
-        return controller_variables()
     raise ValueError(f"unknown component {component!r}")
 
 
@@ -425,7 +416,6 @@ def descent_variables() -> list[Var]:
 
 COMPONENTS = ("atmosphere", "rotor", "body")  # the component FMUs (descent.fmu: DESCENT)
 DESCENT = "descent"
-CONTROLLER = "controller"  # controller.fmu (controller_spec.py): the closed loop's controller
 
 
 def _drho_dh(air_model: str, h: float, dh: float = 0.5) -> float:
@@ -453,14 +443,16 @@ def _text(x) -> str:
     return f"{x:g}" if isinstance(x, float) else str(x)
 
 
-def markdown_table(component: str) -> str:
+def markdown_table(component: str, vars_=None) -> str:
     """The variables of one native FMU as the markdown table of docs/fmi.md (build_tools/build_fmus.py
     writes it there; tests/test_fmus.py checks it is current): name, value reference, causality,
     variability, type, unit, start (or "calculated" with the C table's value at the defaults),
-    the inputs an output depends on, and the description without its trailing unit."""
+    the inputs an output depends on, and the description without its trailing unit.  ``vars_``: the
+    variables (default :func:`variables` of ``component``; controller.fmu's live in the control layer,
+    :mod:`autorotation.control.closed_loop.fmu_spec`)."""
     rows = ["| name | VR | causality | variability | type | unit | start / initial | depends on (outputs) | "
             "description |", "| --- | ---: | --- | --- | --- | --- | --- | --- | --- |"]
-    for v in variables(component):
+    for v in variables(component) if vars_ is None else vars_:
         if v.causality == "output" and v.initial == "calculated":
             start = f"calculated ({_text(v.value0)}" + (" at the defaults)" if v.type == "Real" else ")")
         else:

@@ -44,7 +44,7 @@ STATE_KEYS = {"step": ("fired", "trigger"), "tracking": ("fired", "trigger"),
               "decel": ("fired", "integral", "h0", "hold"), "open-loop": ("fired", "t_fire", "trigger")}
 N_STATE = 8   # h_hat, v_hat, b_hat, theta_servo, c_0 .. c_3
 N_Y, N_S, N_OUT = 6, 8, 5
-# the tick's parameter vector (names as controller.fmu's parameters, fmi/controller_spec.py)
+# the tick's parameter vector (names as controller.fmu's parameters, control/closed_loop/fmu_spec.py)
 PARAMETERS = ("dt", "perfect", "alt_noise", "alt_range", "accel_noise_density", "omega_noise",
               "kalman_gain_h", "kalman_gain_v", "kalman_gain_b", "servo_rate_limit", "servo_bandwidth",
               "servo_deadband", "servo_theta_min", "servo_theta_max", "theta_design", "trigger_height",

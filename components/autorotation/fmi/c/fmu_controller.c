@@ -20,7 +20,7 @@
  * Outputs at a communication point where a period starts are that period's (evaluated with the
  * current inputs, committed by the next doStep); elsewhere those of the last period.
  * The loop's state lives in the value references PRIVATE_VR .. 95, which have no variable
- * (fmi/controller_spec.py): FmuData carries it through the FMU states. */
+ * (control/closed_loop/fmu_spec.py): FmuData carries it through the FMU states. */
 #include "fmu_core.h"
 #include "fmu_model.h"
 #include "ctrl_generated.h"

@@ -1,9 +1,9 @@
 """controller.fmu's interface (issue 28 item 4): the closed-loop flare controller of
 :mod:`autorotation.control.closed_loop` -- sensors, Kalman filter, control law, servo -- as a native
-FMU (its C: ``fmi/c/fmu_controller.c`` over the casadi-generated period of
-:mod:`autorotation.control.closed_loop.loop_codegen`).  :mod:`.native_spec` lists it with the other
-FMUs; the defaults are the in-process loop's nominal figures, taken from their dataclasses and the
-laws' constructors (nothing is restated here).
+FMU (its C: ``fmi/c/fmu_controller.c`` over the casadi-generated period of :mod:`.loop_codegen`).
+The table of :mod:`autorotation.fmi.native_spec`'s kind, kept here in the control layer because its
+defaults are the in-process loop's nominal figures, taken from their dataclasses and the laws'
+constructors (nothing is restated); build_tools/fmu_specs.py adds it to native_spec's for the build.
 
 Value references: parameters 0-34, inputs 40-44, outputs 50-57.  References 60-95 have no
 variable: fmu_controller.c keeps the loop's state there (the filter, the servo, the law's state,
@@ -15,8 +15,14 @@ from __future__ import annotations
 import inspect
 import math
 
-from .fmu_variables import Var, input_variable as _i, output_variable as _o, parameter as _p
+from ...fmi.fmu_variables import Var, input_variable as _i, output_variable as _o, parameter as _p
 
+MODEL_IDENTIFIER = "FlareController"
+DESCRIPTION = ("Closed-loop flare controller of the autorotation core (autorotation.control.closed_loop): "
+               "altimeter, accelerometer and rotor-speed sensors with seeded noise, bias, latency and "
+               "dropouts, a steady-state Kalman filter, the control law (step, tracking, decel, open-loop) "
+               "and the collective servo, one casadi-generated period every 1/rate_hz")
+DEFAULT_EXPERIMENT = (0.0, 10.0, 0.02)
 LAW_NAMES = ("step", "tracking", "decel", "open-loop")   # the Integer parameter law's values
 PRIVATE_VR = 60   # the first value reference of the loop's state (fmu_controller.c)
 
@@ -27,19 +33,19 @@ def _default(cls, name):
 
 def header_constants() -> dict:
     """fmu_model.h's constants: the first private value reference, the tick's parameter count."""
-    from ..control.closed_loop.loop_codegen import PARAMETERS
+    from .loop_codegen import PARAMETERS
 
     return {"PRIVATE_VR": PRIVATE_VR, "N_PARAMS": len(PARAMETERS)}
 
 
 def controller_variables() -> list[Var]:
     """The variables of controller.fmu, in value-reference order."""
-    from ..control.closed_loop import actuator as act
-    from ..control.closed_loop import estimator as kf
-    from ..control.closed_loop import sensors as sen
-    from ..control.closed_loop.controllers import ConstantDeceleration, StepFlare, Tracking
-    from ..control.closed_loop.simulate import DEFAULT_RATE_HZ
-    from ..simulation.descent import Design
+    from ...simulation.descent import Design
+    from . import actuator as act
+    from . import estimator as kf
+    from . import sensors as sen
+    from .controllers import ConstantDeceleration, StepFlare, Tracking
+    from .simulate import DEFAULT_RATE_HZ
 
     s, a = sen.NOMINAL, act.NOMINAL
     gain = kf.steady_gain(s, 1.0 / DEFAULT_RATE_HZ)

@@ -1,5 +1,6 @@
 """The closed-loop flare through the FMUs: atmosphere.fmu, rotor.fmu and body.fmu coupled by our
-master's Gauss-Seidel pass (:class:`~.coupling.Coupling`, the one :mod:`.master` steps), with
+master's Gauss-Seidel pass (:class:`autorotation.fmi.coupling.Coupling`, the one
+:mod:`autorotation.fmi.master` steps), with
 controller.fmu commanding the collective -- the co-simulation twin of the in-process loop
 :func:`autorotation.control.closed_loop.simulate_closed_loop` (and of fmus/closed_loop.ssp in an
 external tool).
@@ -20,20 +21,21 @@ here: it stays master-side Python (``--controller mpc`` in-process only; docs/cl
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
-from ..simulation.descent import G0, Design, Scenario
-from .component import Component, _LogSink
-from .controller_spec import LAW_NAMES
-from .fmu_set import FmuSet, default_fmu_dir
+from ...fmi.component import Component, _LogSink
+from ...fmi.fmu_set import FmuSet, default_fmu_dir
+from ...simulation.descent import G0, Design, Scenario
+from .fmu_spec import LAW_NAMES
 
 CONTROLLER_INPUTS = ("h", "v", "a_v", "g", "omega")
 
 
 def start_state(design: Design, scenario: Scenario, h_start_m: float) -> dict:
     """The no-flare descent's state at h_start_m (the in-process loop's nominal start)."""
-    from ..control.references import no_flare_descent
-    from ..control.solve import still_air
+    from ..references import no_flare_descent
+    from ..solve import still_air
 
     return no_flare_descent(design, still_air(scenario), float(h_start_m))[1]
 
@@ -52,8 +54,7 @@ def simulate_closed_loop_cosim(law: str = "tracking", design: Design = Design(),
         raise ValueError(f"law must be one of {LAW_NAMES}, got {law!r}")
     fmu_dir = Path(fmu_dir) if fmu_dir is not None else default_fmu_dir()
     st = start if start is not None else start_state(design, scenario, h_start_m)
-    sc = scenario.replace(h0_m=float(st["h"]), v0_m_s=float(st["v"])) if hasattr(scenario, "replace") else \
-        _replace(scenario, h0_m=float(st["h"]), v0_m_s=float(st["v"]))
+    sc = replace(scenario, h0_m=float(st["h"]), v0_m_s=float(st["v"]))
     t_now = [0.0]
     sink = _LogSink()
     fmus = FmuSet(fmu_dir, sink, lambda: t_now[0])
@@ -99,9 +100,3 @@ def simulate_closed_loop_cosim(law: str = "tracking", design: Design = Design(),
         if ctrl is not None:
             ctrl.free()
         fmus.close()
-
-
-def _replace(scenario, **kw):
-    from dataclasses import replace
-
-    return replace(scenario, **kw)

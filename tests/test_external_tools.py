@@ -950,16 +950,8 @@ def test_fmutool_check_catches_a_broken_model_description(tmp_path):
 
 
 # --- closed_loop.ssp (issue 28): controller.fmu in the loop, in OMSimulator ----------------------
-OMS_CLOSED_LOOP_SCRIPT = textwrap.dedent("""
-    import ctypes, json, sys
-    lib = ctypes.CDLL(sys.argv[1])
-    c, d, b = ctypes.c_char_p, ctypes.c_double, ctypes.c_bool
-    lib.oms_setTempDirectory(b"oms-tmp")
-    lib.oms_setLogFile(b"oms.log")
-    cref = c()
-    assert lib.oms_importFile(sys.argv[2].encode(), ctypes.byref(cref)) == 0, "oms_importFile failed"
-    model = cref.value
-    sysname = model + b"." + model
+# descent.ssp's import (up to the instantiation), then the parameters set from the command line
+OMS_CLOSED_LOOP_SCRIPT = OMS_C_SCRIPT.split("assert lib.oms_instantiate")[0] + textwrap.dedent("""
     for spec in sys.argv[3:]:   # kind:component.variable=value before instantiation
         kind, rest = spec.split(":", 1)
         name, value = rest.split("=")

@@ -1015,3 +1015,41 @@ def test_omsimulator_runs_the_closed_loop_ssp_like_our_master(tmp_path):
     assert runs["ideal"]["touchdown_speed_m_s"] == pytest.approx(ours["touchdown_speed_m_s"], abs=0.005)
     assert runs["ideal"]["touchdown_time_s"] == pytest.approx(ours["touchdown_time_s"], abs=0.05)
     assert 0.0 < runs["nominal"]["touchdown_speed_m_s"] < 2.0
+
+
+def test_libcosim_runs_the_closed_loop_ssp_to_a_soft_landing():
+    """closed_loop.ssp in libcosim (its Jacobi fixed-step master at the SSD's 0.02 s): with perfect
+    sensors and an ideal servo the tracking flare lands softly, under 0.1 m/s (the optimum is 0;
+    the step flare lands at 6.6 m/s, no flare at 8.5 m/s); measured 0.0687 m/s at 7.978 s against
+    0.0292 m/s under our master, the rotor getting each period's collective one communication step
+    later.  (With the SSP's nominal sensors, seed 0: 0.533 m/s at 7.054 s; not run here, to save
+    the CI's time.)"""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+
+    from autorotation.control.closed_loop import actuator as act
+
+    ssp = FMUS / "closed_loop.ssp"
+    if not ssp.is_file():
+        pytest.skip("fmus/closed_loop.ssp not built (python build_tools/build_ssp.py --closed-loop)")
+    _quiet()
+    ex = CosimExecution.from_ssp_file(str(ssp), step_size=int(round(build_ssp.CLOSED_LOOP_STEP * NS)))
+    idx = {i.name.decode(): i.index for i in ex.slave_infos()}
+    vr = {n: {v.name.decode(): v.reference for v in ex.slave_variables(i)} for n, i in idx.items()}
+    c, b = idx["controller"], idx["body"]
+    assert ex.boolean_initial_value(c, vr["controller"]["perfect_sensors"], True)
+    for name, value in (("servo_rate_limit", act.IDEAL.rate_limit_deg_s), ("servo_bandwidth", act.IDEAL.bandwidth_hz),
+                        ("servo_deadband", act.IDEAL.deadband_deg), ("servo_theta_min", act.IDEAL.theta_min_deg),
+                        ("servo_theta_max", act.IDEAL.theta_max_deg)):
+        assert ex.real_initial_value(c, vr["controller"][name], value), name
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    t = 0.0
+    while t < build_ssp.CLOSED_LOOP_STOP and not obs.last_boolean_values(b, [vr["body"]["touched_down"]])[0]:
+        t += 0.5
+        assert ex.simulate_until(int(round(t * NS))), ex.status()
+    landed = obs.last_boolean_values(b, [vr["body"]["touched_down"]])[0]
+    v_td = obs.last_real_values(b, [vr["body"]["touchdown_speed"]])[0]
+    del obs, ex
+    gc.collect()
+    assert landed and 0.0 < v_td < 0.1, v_td

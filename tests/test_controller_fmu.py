@@ -146,3 +146,27 @@ def test_a_wrong_communication_point_is_an_error_and_a_nan_input_a_discard_witho
     assert all(math.isfinite(x) for x in c.get("theta", "h_est", "v_est")) and c.get("theta", "h_est") == before
     c.set(h=39.8)
     assert c.status_of(c.fmu.doStep, c.t, 0.02) == OK
+
+
+@needs_fmu
+def test_fmu_state_rollback_replays_the_loop_identically(native):
+    """The loop's state (filter, servo, law, period counter, latency buffer) lives in FmuData's
+    private value references: fmi2SetFMUstate rolls it back with the time and the noise replays."""
+    c = native("controller", 2, seed=3, law=0, trigger_height=35.0).init(h=40.0, v=8.0, a_v=0.0, g=G0, omega=80.0)
+
+    def run(n):
+        rows = []
+        for _ in range(n):
+            c.set(h=40.0 - 8.0 * c.t, v=8.0)
+            rows.append(c.get("h_est", "v_est", "theta", "theta_servo", "fired"))
+            c.step(0.02)
+        return rows
+
+    run(30)
+    state, t = c.fmu.getFMUstate(), c.t
+    first = run(40)
+    c.fmu.setFMUstate(state)
+    c.t = t
+    assert run(40) == first
+    assert not first[0][4] and first[-1][4]   # the step law fired in between (at 35 m)
+    c.fmu.freeFMUstate(state)

@@ -222,9 +222,8 @@ def test_cli_bad_input_exits_2_with_one_line(argv, typed, capsys):
 def test_tracking_through_controller_fmu_and_our_master_lands_as_in_process(flare):
     """controller.fmu (perfect sensors, ideal servo) commanding rotor.fmu through our master's
     Gauss-Seidel coupling (autorotation.control.closed_loop.cosim) lands within issue 28's 0.05 m/s of
-    the in-process loop, with the same peak g to 0.05 g (measured: 0.0292 against 0.0370 m/s,
-    0.485 against 0.487 g; the FMU holds each period's servo position where the in-process plant
-    ramps to it)."""
+    the in-process loop, with the same peak g to 0.05 g (measured: 0.0126 against 0.0370 m/s,
+    0.4873 against 0.4867 g)."""
     from autorotation.control.closed_loop.cosim import simulate_closed_loop_cosim
     from autorotation.fmi.fmu_set import default_fmu_dir
 

@@ -983,8 +983,8 @@ def test_omsimulator_runs_the_closed_loop_ssp_like_our_master(tmp_path):
     """closed_loop.ssp in OMSimulator's C API: no error, no algebraic loop (controller.theta depends
     on the states h, v, omega only), and with perfect sensors and an ideal servo (set through the
     API) the tracking flare lands within 0.005 m/s and 0.05 s of controller.fmu under our master
-    (measured: 0.029281 against 0.029199 m/s, 7.52925 against 7.52932 s); with the SSP's nominal
-    sensors it lands too, under 2 m/s (0.496 m/s at seed 0)."""
+    (measured: 0.012824 against 0.012613 m/s, 7.53470 against 7.53486 s); with the SSP's nominal
+    sensors it lands too, under 2 m/s (0.492 m/s at seed 0)."""
     import json
 
     from autorotation.control.closed_loop import actuator as act
@@ -1021,9 +1021,9 @@ def test_libcosim_runs_the_closed_loop_ssp_to_a_soft_landing():
     """closed_loop.ssp in libcosim (its Jacobi fixed-step master at the SSD's 0.02 s): with perfect
     sensors and an ideal servo the tracking flare lands softly, under 0.1 m/s (the optimum is 0;
     the step flare lands at 6.6 m/s, no flare at 8.5 m/s); measured 0.0687 m/s at 7.978 s against
-    0.0292 m/s under our master, the rotor getting each period's collective one communication step
-    later.  (With the SSP's nominal sensors, seed 0: 0.533 m/s at 7.054 s; not run here, to save
-    the CI's time.)"""
+    0.0126 m/s at 7.535 s under our master and in OMSimulator (libcosim's Jacobi step hands every
+    FMU the others' outputs of the step start).  (With the SSP's nominal sensors, seed 0: 0.547 m/s
+    at 7.041 s; not run here, to save the CI's time.)"""
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimObserver import CosimObserver
 

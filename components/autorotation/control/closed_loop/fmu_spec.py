@@ -63,7 +63,7 @@ def controller_variables() -> list[Var]:
         _p("alt_noise", 4, "Real", s.alt_noise_m, "altimeter noise sigma_h, >= 0 [m]", "m"),
         _p("alt_bias", 5, "Real", s.alt_bias_m, "altimeter bias half-width b: b_h ~ U(-b, b) per run, >= 0 [m]", "m"),
         _p("alt_rate", 6, "Real", s.alt_rate_hz, "altimeter sample rate, (0, 1000] [Hz]", "Hz"),
-        _p("alt_latency", 7, "Real", s.alt_latency_s, "altimeter latency, >= 0, at most 16 control periods "
+        _p("alt_latency", 7, "Real", s.alt_latency_s, "altimeter latency, >= 0, at most 15 control periods "
                                                       "(the latency buffer) [s]", "s"),
         _p("alt_dropout", 8, "Real", s.alt_dropout, "probability that an altimeter reading is lost, [0, 1) [1]"),
         _p("alt_range", 9, "Real", s.alt_range_m, "altimeter range: a reading beyond it is invalid, > 0 [m]", "m"),
@@ -109,9 +109,10 @@ def controller_variables() -> list[Var]:
                            "senses a_v + g, one control period late [m/s2]", "m/s2"),
         _i("g", 43, 9.80665, "gravitational acceleration (connect atmosphere.g) [m/s2]", "m/s2"),
         _i("omega", 44, 100.0, "true rotor speed (connect rotor.omega) [rad/s]", "rad/s"),
-        _o("theta", 50, float(Design().theta_rad), "collective pitch to the rotor: servo position + "
-                                                   "rigging_offset, reached at the end of the period "
-                                                   "(connect rotor.theta) [rad]", "rad", deps=outs),
+        _o("theta", 50, float(Design().theta_rad), "collective pitch to the rotor: the servo's mean "
+                                                   "position over the period (it ramps from the period's "
+                                                   "start to theta_servo) + rigging_offset (connect "
+                                                   "rotor.theta) [rad]", "rad", deps=outs),
         _o("theta_servo", 51, float(Design().theta_rad), "servo position at the end of the period [rad]", "rad",
            deps=outs),
         _o("theta_cmd", 52, float(Design().theta_rad), "the law's command this period [rad]", "rad", deps=outs),

@@ -18,7 +18,10 @@
  *   - the checks: a bad parameter is fmi2Error at exitInitializationMode naming it, a non-finite
  *     input or output a discarded step naming it.
  * Outputs at a communication point where a period starts are that period's (evaluated with the
- * current inputs, committed by the next doStep); elsewhere those of the last period.
+ * current inputs, committed by the next doStep); elsewhere those of the last period.  theta is the
+ * servo's mean position over the period (the servo ramps from its position at the period's start
+ * to theta_servo, which is what the in-process plant sees; a rotor holding theta over the
+ * communication step gets the ramp's mean).
  * The loop's state lives in the value references PRIVATE_VR .. 95, which have no variable
  * (control/closed_loop/fmu_spec.py): FmuData carries it through the FMU states. */
 #include "fmu_core.h"
@@ -35,7 +38,7 @@
 #define PV(k) (fi->d.v[PRIV + (k)])
 /* the private slots: x (8), the period counter, the biases, the latched a_v and g, the last outputs,
    then the latency buffer */
-enum { P_X = 0, P_K = 8, P_BH = 9, P_BA = 10, P_AV = 11, P_G = 12, P_OUT = 13, P_HIST = 18 };
+enum { P_X = 0, P_K = 8, P_BH = 9, P_BA = 10, P_AV = 11, P_G = 12, P_OUT = 13, P_TH0 = 18, P_HIST = 19 };
 #define N_HIST (FMU_MAX_VARS - PRIV - P_HIST)
 #define N_X 8    /* loop_codegen.N_STATE */
 #define N_OUT 5  /* loop_codegen.N_OUT */
@@ -154,7 +157,8 @@ static int check_inputs(FmuInstance *fi, char *err, size_t n_err) {
 }
 
 /* one period with the current inputs: x_next, out; committed (state advanced) if commit */
-static int period(FmuInstance *fi, int commit, double xn[N_X], double out[N_OUT], char *err, size_t n_err) {
+static int period(FmuInstance *fi, int commit, double xn[N_X], double out[N_OUT], double *servo0, char *err,
+                  size_t n_err) {
     const int law = (int)V(law);
     const double dt = dt_of(fi), k = PV(P_K), t = k * dt, t_alt = 1.0 / V(alt_rate);
     const uint64_t kk = (uint64_t)k;
@@ -201,7 +205,9 @@ static int period(FmuInstance *fi, int commit, double xn[N_X], double out[N_OUT]
         snprintf(err, n_err, "the filter or the servo became non-finite (h_hat %g, v_hat %g)", xn[0], xn[1]);
         return AR_ENUMERIC;
     }
+    *servo0 = x[3];
     if (commit) {
+        PV(P_TH0) = x[3];
         for (j = 0; j < N_X; ++j) PV(P_X + j) = xn[j];
         for (j = N_HIST - 1; j > 0; --j) PV(P_HIST + j) = PV(P_HIST + j - 1);
         PV(P_HIST) = V(h);
@@ -215,9 +221,11 @@ static int period(FmuInstance *fi, int commit, double xn[N_X], double out[N_OUT]
 
 static double next_period_time(FmuInstance *fi) { return fi->start_time + PV(P_K) * dt_of(fi); }
 
-static void set_outputs(FmuInstance *fi, const double xn[N_X], const double out[N_OUT]) {
+/* theta: the servo's mean position over the period (it ramps from servo0 to xn[3], as the in-process
+   plant sees it), which the rotor holds over the communication step */
+static void set_outputs(FmuInstance *fi, const double xn[N_X], const double out[N_OUT], double servo0) {
     V(theta_servo) = xn[3];
-    V(theta) = xn[3] + V(rigging_offset);
+    V(theta) = 0.5 * (servo0 + xn[3]) + V(rigging_offset);
     V(theta_cmd) = out[0];
     V(h_est) = out[1];
     V(v_est) = out[2];
@@ -227,25 +235,26 @@ static void set_outputs(FmuInstance *fi, const double xn[N_X], const double out[
 }
 
 static int outputs(FmuInstance *fi, char *err, size_t n_err) {
-    double xn[N_X], out[N_OUT];
+    double xn[N_X], out[N_OUT], servo0;
     int j;
     if (next_period_time(fi) <= fi->d.time + 1e-6 * dt_of(fi)) { /* a period starts now */
-        int s = period(fi, 0, xn, out, err, n_err);
+        int s = period(fi, 0, xn, out, &servo0, err, n_err);
         if (s != AR_OK) return s;
     } else {
         for (j = 0; j < N_X; ++j) xn[j] = PV(P_X + j);
         for (j = 0; j < N_OUT; ++j) out[j] = PV(P_OUT + j);
+        servo0 = PV(P_TH0);
     }
-    set_outputs(fi, xn, out);
+    set_outputs(fi, xn, out, servo0);
     return AR_OK;
 }
 
 static int step(FmuInstance *fi, double t, double h, char *err, size_t n_err) {
-    double xn[N_X], out[N_OUT];
+    double xn[N_X], out[N_OUT], servo0;
     long n = 0;
     (void)t;
     while (next_period_time(fi) < t + h - 1e-6 * dt_of(fi)) { /* every period starting inside [t, t + h) */
-        int s = period(fi, 1, xn, out, err, n_err);
+        int s = period(fi, 1, xn, out, &servo0, err, n_err);
         if (s != AR_OK) return s;
         if (++n > FMU_MAX_SUBSTEPS) {
             snprintf(err, n_err, "the step of %g s holds more than %d control periods", h, FMU_MAX_SUBSTEPS);

@@ -7,6 +7,8 @@ writes
 
 * ``fmus/{atmosphere,rotor,body}.fmu``       FMI 2.0 Co-Simulation,
 * ``fmus/fmi3/{atmosphere,rotor,body}.fmu``  FMI 3.0 Co-Simulation, from the same C,
+* ``fmus/controller.fmu``, ``fmus/fmi3/controller.fmu``  the closed-loop flare controller: the casadi-generated
+                                             period ``ctrl_generated.c`` (``loop_codegen.py``) under ``fmu_controller.c``,
 * ``fmus/descent.fmu``, ``fmus/fmi3/descent.fmu``  the whole descent in C (no Python): the compiled
                                              descent ``ar_descent*.c`` under ``fmu_descent.c``
                                              (``build_descent_fmu.py`` builds these two alone).
@@ -49,7 +51,6 @@ reproducible_numpy.pin()
 import argparse
 import concurrent.futures
 import hashlib
-import re
 import shutil
 import struct
 import subprocess
@@ -63,6 +64,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
+from fmi_doc_tables import DOC, render_docs  # noqa: E402
 from fmu_archive import (DISPLAY_UNITS, GUID_NAMESPACE, _serialize, _write_zip,  # noqa: E402
                          type_definitions, unit_definitions)
 
@@ -80,8 +82,10 @@ DESCENT = "descent"  # descent.fmu: the compiled descent (ar_descent*.c) in C, n
 # kernel files a model needs beyond KERNEL_SOURCES, and its compiler definitions (descent.fmu runs
 # the compiled descent on the calling thread: no pthreads, so no libpthread needed on old glibc;
 # the model, its integrators, its table and the kept-steps API, not the batch)
+CONTROLLER = "controller"  # controller.fmu: the closed loop's controller (ctrl_generated.c, loop_codegen.py)
 MODEL_SOURCES = {DESCENT: ("ar_descent.c", "ar_descent_model.c", "ar_integrators.c", "ar_table.c", "ar_kept.c",
-                           "ar_descent_internal.h", "ar_rk45.h", "ar_rosenbrock.h")}
+                           "ar_descent_internal.h", "ar_rk45.h", "ar_rosenbrock.h"),
+                 CONTROLLER: ("ctrl_generated.c", "ctrl_generated.h")}
 MODEL_DEFINES = {DESCENT: ["-DAR_NO_THREADS"]}
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-fvisibility=hidden", "-Wall"]
 # the oldest macOS the darwin binaries load on (LC_VERSION_MIN_MACOSX / LC_BUILD_VERSION minos; zig's
@@ -139,7 +143,7 @@ def model_description(component: str, fmi_version: int, token: str, sources: lis
     """modelDescription.xml of one native FMU (see the module docstring of native_spec)."""
     import autorotation
     import casadi
-    from autorotation.fmi.native_spec import DEFAULT_EXPERIMENTS, DESCRIPTIONS, MODEL_IDENTIFIERS, variables
+    from fmu_specs import DEFAULT_EXPERIMENTS, DESCRIPTIONS, MODEL_IDENTIFIERS, variables
 
     vars_ = variables(component)
     mid = MODEL_IDENTIFIERS[component]
@@ -245,7 +249,7 @@ def initial_dependencies(v, vars_) -> list:
 
 def model_header(component: str, token: str) -> str:
     """fmu_model.h: the value references, the variable table (with start values) and the token."""
-    from autorotation.fmi.native_spec import variables
+    from fmu_specs import variables
 
     vars_ = variables(component)
     types = {"Real": "VT_REAL", "Integer": "VT_INTEGER", "Boolean": "VT_BOOLEAN", "String": "VT_STRING"}
@@ -264,7 +268,7 @@ def model_header(component: str, token: str) -> str:
         s = f'"{v.start}"' if v.type == "String" else "NULL"
         lines.append(f'    {{{v.vr}, "{v.name}", {types[v.type]}, {causes[v.causality]}, {num}, {s}}},')
     lines += ["};", f'const char *const fmu_token = "{token}";']
-    from autorotation.fmi.native_spec import header_constants
+    from fmu_specs import header_constants
 
     consts = header_constants(component)
     if consts:
@@ -339,7 +343,7 @@ def stage_fmu(component: str, fmi_version: int, kernel: Path, work: Path) -> tup
         shutil.copyfile(kernel / name, src / name)
     for name in names[len(kernel_names):]:
         shutil.copyfile(FMI_C / name, src / name)
-    from autorotation.fmi.native_spec import TABLES
+    from fmu_specs import TABLES
 
     entries = {f"sources/{n}": (src / n).read_bytes() for n in names}
     for table in TABLES[component]:
@@ -354,7 +358,7 @@ def stage_fmu(component: str, fmi_version: int, kernel: Path, work: Path) -> tup
     names = sorted(names + ["fmu_model.h"])
     entries["modelDescription.xml"] = _serialize(model_description(component, fmi_version, token, names))
     if fmi_version == 3:
-        from autorotation.fmi.native_spec import MODEL_IDENTIFIERS
+        from fmu_specs import MODEL_IDENTIFIERS
 
         bd = ET.Element("fmiBuildDescription", fmiVersion="3.0")
         cfg = ET.SubElement(bd, "BuildConfiguration", modelIdentifier=MODEL_IDENTIFIERS[component])
@@ -370,7 +374,7 @@ def stage_fmu(component: str, fmi_version: int, kernel: Path, work: Path) -> tup
 
 def build_component(component: str, fmi_version: int, kernel: Path, common: dict, out: Path, pool) -> Path:
     """One FMU; ``common``: {platform: object files of the kernel, the core and the FMI entry points}."""
-    from autorotation.fmi.native_spec import MODEL_IDENTIFIERS
+    from fmu_specs import MODEL_IDENTIFIERS
 
     mid = MODEL_IDENTIFIERS[component]
     model = [f"fmu_{component}.c"] + [n for n in MODEL_SOURCES.get(component, ()) if n.endswith(".c")]
@@ -414,22 +418,30 @@ def common_objects(kernel: Path, pool) -> dict:
     return out
 
 
-def write_kernel(directory: Path) -> Path:
+def write_kernel(directory: Path, controller: bool = False) -> Path:
+    """The native kernel in ``directory``; ``controller``: also controller.fmu's period (loop_codegen)."""
     from autorotation.native import codegen
 
     codegen.write_kernel(directory)
+    if controller:
+        from autorotation.control.closed_loop import loop_codegen
+
+        loop_codegen.write(directory)
     return directory
 
 
-def build_all(out_dir: Path, verbose: bool = True, descent: bool = True, components: bool = True) -> list[Path]:
-    """The six native component FMUs (``components``), then descent.fmu, FMI 2.0 and 3.0 (``descent``)."""
+def build_all(out_dir: Path, verbose: bool = True, descent: bool = True, components: bool = True,
+              controller: bool = True) -> list[Path]:
+    """The six native component FMUs (``components``), descent.fmu (``descent``) and controller.fmu
+    (``controller``), FMI 2.0 and 3.0."""
     out_dir = Path(out_dir)
     built = []
     t0 = time.perf_counter()
-    names = (COMPONENTS if components else ()) + ((DESCENT,) if descent else ())
+    names = (COMPONENTS if components else ()) + ((DESCENT,) if descent else ()) + \
+        ((CONTROLLER,) if controller else ())
     with tempfile.TemporaryDirectory(prefix="build_fmus_kernel_") as k, \
             concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
-        kernel = write_kernel(Path(k))
+        kernel = write_kernel(Path(k), controller=CONTROLLER in names)
         common = common_objects(kernel, pool)
         for version in (2, 3):
             for c in names:
@@ -455,28 +467,14 @@ def check(out_dir: Path) -> list[str]:
     return stale
 
 
-DOC = ROOT / "docs" / "fmi.md"
-
-
-def render_docs(text: str) -> str:
-    """docs/fmi.md with its variable tables (between ``<!-- BEGIN GENERATED: variables-<fmu> -->`` and
-    ``<!-- END GENERATED: ... -->``) rendered from native_spec, the source of the model descriptions."""
-    from autorotation.fmi import native_spec
-
-    for c in native_spec.COMPONENTS + (native_spec.DESCENT,):
-        pat = re.compile(rf"(<!-- BEGIN GENERATED: variables-{c} -->\n).*?(<!-- END GENERATED: variables-{c} -->)", re.S)
-        if not pat.search(text):
-            raise SystemExit(f"docs/fmi.md has no block variables-{c} (add the BEGIN/END GENERATED markers)")
-        text = pat.sub(lambda m: m.group(1) + native_spec.markdown_table(c) + "\n" + m.group(2), text)
-    return text
-
-
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT,
                         help="output directory (with --check: the directory to check), default fmus/")
     parser.add_argument("--check", action="store_true",
                         help="rebuild into a temporary directory and exit 1 if --out is stale")
+    parser.add_argument("--only", choices=("components", "descent", "controller"),
+                        help="build only these FMUs (not with --check)")
     args = parser.parse_args(argv)
     t0 = time.perf_counter()
     if args.check:
@@ -490,7 +488,8 @@ def main(argv=None) -> int:
             return 1
         print(f"{args.out}: up to date ({time.perf_counter() - t0:.1f} s)")
         return 0
-    build_all(args.out)
+    only = {k: args.only in (None, k) for k in ("components", "descent", "controller")}
+    build_all(args.out, **only)
     DOC.write_text(render_docs(DOC.read_text()))
     print(f"total {time.perf_counter() - t0:.1f} s")
     return 0

@@ -60,8 +60,12 @@ def rotor_landing(design: Design = Design(), scenario: Scenario = Scenario(), rt
         out = {k: float(s[k]) for k in LANDING_KEYS}
         out.update(attitude_diverged=False, max_tilt_deg=0.0, **{k: math.nan for k in DIVERGED_KEYS})
         return out
-    from .six_dof_descent import simulate_six_dof_descent   # it builds on .descent: imported here
+    from .six_dof_descent import simulate_six_dof_descent, six_dof_landing   # they build on .descent
 
+    fast = six_dof_landing(design, sc, rtol=rtol, output_dt=output_dt, backend=_six_dof_engine(backend),
+                           **six_dof_kw)
+    if fast is not None:   # the compiled kernel, no table: the same fields
+        return fast
     s = simulate_six_dof_descent(design, sc, rtol=rtol, output_dt=output_dt, backend=_six_dof_engine(backend),
                                  **six_dof_kw).summary
     diverged = bool(s["attitude_diverged"])

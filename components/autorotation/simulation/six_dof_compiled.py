@@ -93,14 +93,14 @@ class _CompiledRates:
         return self.kernel.rates(self.kind, s)[0]
 
 
-def compiled_descent(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio,
-                     wall) -> DescentResult:
-    """The descent of :mod:`.six_dof_descent` with the deployed phases in C (module docstring);
-    NativeUnavailable if the kernel cannot be built here."""
+def _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio) -> dict:
+    """The stowed phase and the C integration of the deployed phases: the segments of
+    :func:`.six_dof_phases.finish` and the descent's end (landed, diverged reason, flare and spin-up
+    times, the end state, the rate evaluations, the translation-only model of the table)."""
     from ..native import six_dof_library as lib
     from ..native.expressions import polar_data
     from ..native.six_dof_codegen import parameters, tip_weights
-    from .six_dof_phases import deployment, finish
+    from .six_dof_phases import deployment
 
     kernel = lib.kernel(m_auto)
     segments, t, landed, n_rhs, axial, s = deployment(design, sc, m_auto, rtol)
@@ -134,7 +134,30 @@ def compiled_descent(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, sp
         spin_t = None if math.isnan(r["spin_up_time"]) else r["spin_up_time"]
         s_end = r["y_end"][:int(r["segments"][-1][6])]
     segments[-1][7] = True
-    return finish(design, sc, segments, axial, m_auto, output_dt, landed, flare_t, s_end, diverged, max_tilt_deg,
-                  dict(flap=flap, n_rhs_evaluations=int(n_rhs), spin_up_end_time_s=spin_t,
+    return dict(segments=segments, axial=axial, landed=landed, flare_t=flare_t, spin_t=spin_t, diverged=diverged,
+                s_end=s_end, n_rhs=int(n_rhs))
+
+
+def compiled_descent(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio,
+                     wall) -> DescentResult:
+    """The descent of :mod:`.six_dof_descent` with the deployed phases in C (module docstring);
+    NativeUnavailable if the kernel cannot be built here."""
+    from .six_dof_phases import finish
+
+    d = _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio)
+    return finish(design, sc, d["segments"], d["axial"], m_auto, output_dt, d["landed"], d["flare_t"], d["s_end"],
+                  d["diverged"], max_tilt_deg,
+                  dict(flap=flap, n_rhs_evaluations=d["n_rhs"], spin_up_end_time_s=d["spin_t"],
                        integrator="compiled 6-DOF kernel (casadi C of simulation/six_dof.py), Dormand-Prince 5(4)"),
                   wall)
+
+
+def compiled_landing(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio) -> dict:
+    """The landing fields of :func:`autorotation.simulation.landing.rotor_landing` from the same
+    integration as :func:`compiled_descent`, without its table: the fields are the end state's
+    (the table's last row) and max_tilt_deg the largest tilt on the table's grid
+    (:func:`.six_dof_phases.max_tilt_on_grid`), so they equal the table's to the last bit."""
+    from .six_dof_phases import landing_of
+
+    d = _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio)
+    return landing_of(d["segments"], m_auto, output_dt, d["landed"], d["diverged"])

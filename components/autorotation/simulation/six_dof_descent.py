@@ -86,6 +86,45 @@ class _Phase:
         return np.array([float(v) for v in xdot])
 
 
+def _models(design, scenario, max_tilt_deg, hub, flap, backend, model_kw):
+    """The checked options: (validated scenario, the 6-DOF model, the flare's or None, the engine)."""
+    if not (np.isfinite(max_tilt_deg) and 0.0 < max_tilt_deg < 90.0):
+        raise ValueError(f"max_tilt_deg must lie in (0, 90) deg, got {max_tilt_deg!r}")
+    sc = scenario.validate()
+    m_auto = SixDofModel(design, sc, hub=hub, flap=flap, **model_kw)   # checks the inflow options it supports
+    m_flare = None if sc.flare_height_m is None else SixDofModel(
+        replace(design, theta_rad=sc.flare_theta_rad), sc, hub=hub, flap=flap, **model_kw)
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    if backend == "native" and m_auto.disturbances:
+        raise ValueError("the compiled 6-DOF descent takes no gusts or turbulence yet: use backend='numpy'")
+    if backend == "auto" and m_auto.disturbances:
+        backend = "numpy"   # gusts and turbulence: the numpy model only (docs/gusts.md)
+    return sc, m_auto, m_flare, backend
+
+
+def six_dof_landing(design: Design, scenario: Scenario, rtol: float, output_dt: float, backend: str,
+                    max_tilt_deg: float = TILT_LIMIT_DEG, hub: HubFlap = HubFlap(), flap: str = "quasi-steady",
+                    spin_up_inflow_ratio: float = SPIN_UP_INFLOW_RATIO, **model_kw) -> dict | None:
+    """The landing fields of :func:`autorotation.simulation.landing.rotor_landing` by the compiled
+    kernel without the table (:func:`.six_dof_compiled.compiled_landing`: the same numbers as
+    :func:`simulate_six_dof_descent`'s summary with the same arguments); None where the compiled
+    path is not taken (``backend`` "numpy", gusts or turbulence, "auto" without a C compiler): the
+    caller runs :func:`simulate_six_dof_descent`."""
+    sc, m_auto, _, backend = _models(design, scenario, max_tilt_deg, hub, flap, backend, model_kw)
+    if backend == "numpy":
+        return None
+    from ..native.library import NativeUnavailable
+    from .six_dof_compiled import compiled_landing
+    try:
+        return compiled_landing(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio)
+    except NativeUnavailable as e:
+        if backend == "native":
+            raise
+        _warn_numpy(e)
+        return None
+
+
 def simulate_six_dof_descent(design: Design = Design(), scenario: Scenario = Scenario(dof=6),
                              rtol: float = 1e-8, output_dt: float = 0.05,
                              max_tilt_deg: float = TILT_LIMIT_DEG, hub: HubFlap = HubFlap(),
@@ -100,19 +139,8 @@ def simulate_six_dof_descent(design: Design = Design(), scenario: Scenario = Sce
     ``"native"`` (the compiled kernel, :mod:`.six_dof_compiled`: the same model's casadi-generated C,
     Dormand-Prince 5(4)) or ``"auto"`` (the compiled kernel where it can be built, else numpy with a
     one-line warning of the reason); ``progress`` is called on the numpy path only."""
-    if not (np.isfinite(max_tilt_deg) and 0.0 < max_tilt_deg < 90.0):
-        raise ValueError(f"max_tilt_deg must lie in (0, 90) deg, got {max_tilt_deg!r}")
     wall = time.perf_counter()
-    sc = scenario.validate()
-    m_auto = SixDofModel(design, sc, hub=hub, flap=flap, **model_kw)   # checks the inflow options it supports
-    m_flare = None if sc.flare_height_m is None else SixDofModel(
-        replace(design, theta_rad=sc.flare_theta_rad), sc, hub=hub, flap=flap, **model_kw)
-    if backend not in BACKENDS:
-        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
-    if backend == "native" and m_auto.disturbances:
-        raise ValueError("the compiled 6-DOF descent takes no gusts or turbulence yet: use backend='numpy'")
-    if backend == "auto" and m_auto.disturbances:
-        backend = "numpy"   # gusts and turbulence: the numpy model only (docs/gusts.md)
+    sc, m_auto, m_flare, backend = _models(design, scenario, max_tilt_deg, hub, flap, backend, model_kw)
     if backend != "numpy":
         from ..native.library import NativeUnavailable
         from .six_dof_compiled import compiled_descent

@@ -80,9 +80,10 @@ def finish(design, sc, segments, axial, m_auto, output_dt, landed, flare_t, s_en
     return DescentResult(table=table, summary=summary, design=design, scenario=sc)
 
 
-def _rows(kind, sol, t0, t1, output_dt, rhs, grid0, end_row):
-    """The rows of one segment on the table's grid (output_times from ``grid0``), the states exact at
-    the segment's ends; ``end_row`` False: none at t1 (the spin-up's end, inside the grid)."""
+def _states(kind, sol, t0, t1, output_dt, grid0, end_row):
+    """The times and 14-states (the 6-DOF's layout; a stowed segment's upright) of one segment on the
+    table's grid (output_times from ``grid0``), the states exact at the segment's ends; ``end_row``
+    False: none at t1 (the spin-up's end, inside the grid)."""
     ts = output_times(grid0, t1, output_dt)
     ts = ts[(ts >= t0) if grid0 == t0 else (ts > t0)]
     ts = ts if end_row else ts[:-1]
@@ -95,6 +96,13 @@ def _rows(kind, sol, t0, t1, output_dt, rhs, grid0, end_row):
         h, v, om, x, y, vx, vy = ys
         z = np.zeros_like(ts)
         ys = np.array([x, y, h, vx, vy, -v, z + 1.0, z, z, z, z, z, z, om])
+    return ts, ys
+
+
+def _rows(kind, sol, t0, t1, output_dt, rhs, grid0, end_row):
+    """The rows of one segment (:func:`_states`) with a_v and a_ang (None for a stowed segment)."""
+    ts, ys = _states(kind, sol, t0, t1, output_dt, grid0, end_row)
+    if kind == "3":
         return ts, ys, None, None
     if hasattr(sol, "derivative"):   # the compiled path's dense output (six_dof_compiled.DenseSegment)
         d = sol.derivative(ts)
@@ -104,6 +112,35 @@ def _rows(kind, sol, t0, t1, output_dt, rhs, grid0, end_row):
     for i in ([0] if grid0 == t0 else []) + ([-1] if end_row else []):   # the segment's ends exactly
         d[:, i] = rhs(ts[i], ys[:, i])[:len(d)]
     return ts, ys, d[5], d[13]   # dv_h/dt = a_v, d omega/dt = a_ang
+
+
+def landing_of(segments, m6: SixDofModel, output_dt, landed, diverged) -> dict:
+    """:func:`autorotation.simulation.landing.rotor_landing`'s fields of the segments without the
+    table: the table's last row (the last segment's end: h 0 if landed, else the base's height
+    s_z - C_33 z_cg, :func:`_table`'s), max_tilt_deg over the table's rows (:func:`_states`, a stowed
+    row upright: 0), the diverged fields of :func:`_attitude_fields`; the same numbers as the
+    table's, operation for operation."""
+    tilt = 0.0
+    for kind, sol, t0, t1, th, rhs, grid0, end_row in segments:
+        ts, ys = _states(kind, sol, t0, t1, output_dt, grid0, end_row)
+        if kind == "6" and ts.size:
+            tilt = max(tilt, float(np.max(tilt_deg(*ys[6:10]))))
+    t_end, e = float(ts[-1]), ys[:, -1]
+    C33 = 1.0 - 2.0 * (e[7] ** 2 + e[8] ** 2)
+    h = 0.0 if landed else float(e[2] - C33 * m6.mass.cg_above_base_m if kind == "6" else e[2])
+    vxy = math.hypot(float(e[3]), float(e[4]))
+    nan = math.nan
+    out = dict(attitude_diverged=diverged is not None, max_tilt_deg=tilt)
+    if diverged is None:
+        x, y = float(e[0]), float(e[1])
+        out.update(landing_x_m=x, landing_y_m=y, drift_m=math.hypot(x, y), touchdown_time_s=t_end,
+                   touchdown_speed_m_s=float(-e[5]), touchdown_horizontal_speed_m_s=vxy, diverged_time_s=nan,
+                   diverged_height_m=nan, diverged_x_m=nan, diverged_y_m=nan, diverged_horizontal_speed_m_s=nan)
+        return out
+    out.update(landing_x_m=nan, landing_y_m=nan, drift_m=nan, touchdown_time_s=nan, touchdown_speed_m_s=nan,
+               touchdown_horizontal_speed_m_s=nan, diverged_time_s=t_end, diverged_height_m=h,
+               diverged_x_m=float(e[0]), diverged_y_m=float(e[1]), diverged_horizontal_speed_m_s=vxy)
+    return out
 
 
 def _table(segments, axial: DescentModel, m6: SixDofModel, output_dt, landed):

@@ -113,6 +113,8 @@ class _Kernel(library.NativeKernel):
         lib.ar_api_descent.argtypes = [ctypes.c_void_p, ctypes.POINTER(ArRotor), _D,
                                        ctypes.POINTER(ArScenario), ctypes.POINTER(ArDescentResult)]
         lib.ar_api_descent_free.argtypes = [ctypes.POINTER(ArDescentResult)]
+        lib.ar_api_descent_stowed.argtypes = [ctypes.c_void_p, ctypes.POINTER(ArRotor), ctypes.POINTER(ArScenario),
+                                              ctypes.POINTER(ArDescentResult)]
         lib.ar_api_descent_batch.argtypes = [ctypes.c_void_p, _I, _P, _P, _P, _P, _D, _I, _I,
                                              ctypes.POINTER(ArScenario), _I, _P]
         lib.ar_api_descent_batch_scenarios.argtypes = [ctypes.c_void_p, _I, _P, _P, _P, _P, _D, _I, _I,
@@ -298,6 +300,26 @@ def run(design, sc, rtol, output_dt, method=None) -> dict:
                 mass=res.total_mass, n_rhs=res.n_rhs, n_steps=res.n_steps,
                 n_rejected=res.n_rejected, n_warm=res.n_warm, n_cold=res.n_cold,
                 n_steps_stiff=res.n_steps_stiff)
+
+
+def stowed(design, sc, rtol) -> dict:
+    """The scenario's free fall with the rotor stowed, from the start to t_deploy or the ground, in C
+    (``ar_descent_stowed``: the compiled descent's first phase, its integrator at rtol = atol): dict
+    of t (s) and the state there (h m, v m/s down, omega rad/s, x, y m, v_x, v_y m/s), landed, n_rhs."""
+    k = kernel()
+    rotor = k.rotor(design.nb, design.radius_m, design.chord_m, design.root_cutout_m, design.n_sections,
+                    sc.inflow)
+    res = ArDescentResult()
+    st = scenario_struct(sc, rtol, 0.0, None, design)
+    k.lib.ar_api_descent_stowed(k._ctx, ctypes.byref(rotor), ctypes.byref(st), ctypes.byref(res))
+    try:
+        if res.status != 0:
+            raise RuntimeError(f"the stowed free fall failed: {res.message.decode()}")
+        return dict(t=res.touchdown_time, h=res.deploy_height, v=res.touchdown_speed,
+                    omega=res.omega_touchdown, x=res.landing_x, y=res.landing_y, v_x=res.touchdown_vx,
+                    v_y=res.touchdown_vy, landed=bool(res.landed), n_rhs=res.n_rhs)
+    finally:
+        k.lib.ar_api_descent_free(ctypes.byref(res))
 
 
 def default_threads() -> int:

@@ -93,17 +93,18 @@ class _CompiledRates:
         return self.kernel.rates(self.kind, s)[0]
 
 
-def _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio) -> dict:
-    """The stowed phase and the C integration of the deployed phases: the segments of
-    :func:`.six_dof_phases.finish` and the descent's end (landed, diverged reason, flare and spin-up
-    times, the end state, the rate evaluations, the translation-only model of the table)."""
+def _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio, fall=None) -> dict:
+    """The stowed phase (``fall``: :func:`.six_dof_phases.deployment`'s) and the C integration of the
+    deployed phases: the segments of :func:`.six_dof_phases.finish` and the descent's end (landed,
+    diverged reason, flare and spin-up times, the end state, the rate evaluations, the
+    translation-only model of the table)."""
     from ..native import six_dof_library as lib
     from ..native.expressions import polar_data
     from ..native.six_dof_codegen import parameters, tip_weights
     from .six_dof_phases import deployment
 
     kernel = lib.kernel(m_auto)
-    segments, t, landed, n_rhs, axial, s = deployment(design, sc, m_auto, rtol)
+    segments, t, landed, n_rhs, axial, s = deployment(design, sc, m_auto, rtol, fall)
     arrays = (parameters(m_auto), m_auto.x_sec, tip_weights(m_auto), polar_data(m_auto.rotor.polar))
     cfg = config(sc, flap, rtol, max_tilt_deg, spin_up_inflow_ratio, t)
     flare_t = spin_t = diverged = None
@@ -153,11 +154,13 @@ def compiled_descent(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, sp
 
 
 def compiled_landing(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio) -> dict:
-    """The landing fields of :func:`autorotation.simulation.landing.rotor_landing` from the same
-    integration as :func:`compiled_descent`, without its table: the fields are the end state's
-    (the table's last row) and max_tilt_deg the largest tilt on the table's grid
-    (:func:`.six_dof_phases.max_tilt_on_grid`), so they equal the table's to the last bit."""
+    """The landing fields of :func:`autorotation.simulation.landing.rotor_landing` from the
+    integration of :func:`compiled_descent`, all in C (the stowed fall too:
+    :func:`autorotation.native.descent.stowed`, the compiled translation-only descent's first phase,
+    RK45 where the table's path has scipy's DOP853, both at rtol) and without its table
+    (:func:`.six_dof_phases.landing_of`: the end state and the largest tilt on the table's grid)."""
+    from ..native.descent import stowed
     from .six_dof_phases import landing_of
 
-    d = _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio)
+    d = _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio, stowed)
     return landing_of(d["segments"], m_auto, output_dt, d["landed"], d["diverged"])

@@ -47,16 +47,33 @@ def _stowed_phase(design, sc, rtol):
     return model, sol, sol.status == 1
 
 
-def deployment(design, sc, m_auto: SixDofModel, rtol):
+class _FallEnds:
+    """A stowed fall known at its ends only (the compiled one, :func:`autorotation.native.descent.stowed`):
+    solve_ivp's ``t``, ``y`` (h, v, omega, x, y, v_x, v_y) and ``nfev``, no dense output."""
+
+    def __init__(self, y0, fall):
+        self.t = np.array([0.0, fall["t"]])
+        self.y = np.column_stack([y0, [fall[k] for k in ("h", "v", "omega", "x", "y", "v_x", "v_y")]])
+        self.nfev = int(fall["n_rhs"])
+
+
+def deployment(design, sc, m_auto: SixDofModel, rtol, fall=None):
     """The stowed phase to the deployment (none if t_deploy = 0): (segments with its "3" segment,
     the deployment time, landed already, rate evaluations, the translation-only model, the 6-DOF
-    14-state at the deployment: upright, no rates, the rotor at rest or as it was)."""
+    14-state at the deployment: upright, no rates, the rotor at rest or as it was).  ``fall``: None
+    (scipy DOP853 on the numpy model, with its dense output for the table) or a function
+    (design, scenario, rtol) -> the fall's end (:func:`autorotation.native.descent.stowed`: its
+    segment has no dense output, for the landing without a table)."""
     z_cg = m_auto.mass.cg_above_base_m
     segments, t, landed, n_rhs = [], 0.0, False, 0
     h, v, om, x, y, vx, vy = sc.h0_m, sc.v0_m_s, 0.0, 0.0, 0.0, sc.vx0_m_s, sc.vy0_m_s
     axial = m_auto.axial
     if sc.t_deploy_s > 0:
-        axial, sol, landed = _stowed_phase(design, sc, rtol)
+        if fall is None:
+            axial, sol, landed = _stowed_phase(design, sc, rtol)
+        else:
+            r = fall(design, sc, rtol)
+            sol, landed = _FallEnds([h, v, om, x, y, vx, vy], r), r["landed"]
         n_rhs += sol.nfev
         segments.append(["3", sol, 0.0, float(sol.t[-1]), design.theta_rad, None, 0.0, True])
         t = float(sol.t[-1])
@@ -122,10 +139,13 @@ def landing_of(segments, m6: SixDofModel, output_dt, landed, diverged) -> dict:
     table's, operation for operation."""
     tilt = 0.0
     for kind, sol, t0, t1, th, rhs, grid0, end_row in segments:
-        ts, ys = _states(kind, sol, t0, t1, output_dt, grid0, end_row)
-        if kind == "6" and ts.size:
-            tilt = max(tilt, float(np.max(tilt_deg(*ys[6:10]))))
-    t_end, e = float(ts[-1]), ys[:, -1]
+        if kind == "6":
+            ts, ys = _states(kind, sol, t0, t1, output_dt, grid0, end_row)
+            tilt = max(tilt, float(np.max(tilt_deg(*ys[6:10]))) if ts.size else tilt)
+    kind, sol, t_end = segments[-1][0], segments[-1][1], float(segments[-1][3])   # the last row: its end
+    e = sol.y[:, -1]
+    if kind == "3":   # landed stowed: (h, v, omega, x, y, v_x, v_y)
+        e = np.array([e[3], e[4], e[0], e[5], e[6], -e[1], 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, e[2]])
     C33 = 1.0 - 2.0 * (e[7] ** 2 + e[8] ** 2)
     h = 0.0 if landed else float(e[2] - C33 * m6.mass.cg_above_base_m if kind == "6" else e[2])
     vxy = math.hypot(float(e[3]), float(e[4]))

@@ -145,6 +145,10 @@ int ar_api_descent(ArContext *c, const ArRotor *r, double theta, const ArScenari
 
 void ar_api_descent_free(ArDescentResult *out) { ar_descent_free(out); }
 
+int ar_api_descent_stowed(ArContext *c, const ArRotor *r, const ArScenario *s, ArDescentResult *out) {
+    return ar_descent_stowed(&c->tables, &c->work, r, s, out);
+}
+
 int ar_api_descent_batch(ArContext *c, int n, const double *nb, const double *radius, const double *chord,
                          const double *theta, double root_cutout, int n_sections, int inflow,
                          const ArScenario *s, int n_threads, double *summary) {

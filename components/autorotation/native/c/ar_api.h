@@ -56,6 +56,8 @@ int ar_api_rotor_performance_warm(ArContext *c, const ArRotor *r, int n, const d
 /* one descent (ar_descent_run) with the context's tables and work area */
 int ar_api_descent(ArContext *c, const ArRotor *r, double theta, const ArScenario *s, ArDescentResult *out);
 void ar_api_descent_free(ArDescentResult *out);
+/* the free fall only (ar_descent_stowed) with the context's tables and work area */
+int ar_api_descent_stowed(ArContext *c, const ArRotor *r, const ArScenario *s, ArDescentResult *out);
 /* ar_descent_batch with the context's tables */
 int ar_api_descent_batch_scenarios(ArContext *c, int n, const double *nb, const double *radius,
                                    const double *chord, const double *theta, double root_cutout, int n_sections,

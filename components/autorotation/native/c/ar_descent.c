@@ -8,7 +8,7 @@
 #include <string.h>
 
 int ard_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta, const ArScenario *s,
-               ArDescentResult *out, ArDescentKept **kept) {
+               ArDescentResult *out, ArDescentKept **kept, int stowed_only) {
     Model m;
     ArRotor rotor = *r;
     Solver S;
@@ -109,6 +109,12 @@ int ard_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta, const
         out->landed = code == 1;
         out->deploy_time = S.t; out->deploy_height = S.y[0]; out->deploy_speed = S.y[1];
     }
+    if (stowed_only) { /* ar_descent_stowed: the state at the free fall's end */
+        out->touchdown_time = S.t; out->touchdown_speed = S.y[1]; out->omega_touchdown = S.y[2];
+        out->landing_x = S.y[IX]; out->landing_y = S.y[IX + 1];
+        out->touchdown_vx = S.y[IX + 2]; out->touchdown_vy = S.y[IX + 3];
+        goto done;
+    }
     /* phase 2 (and 3): deployed, optional flare */
     m.deployed = 1;
     m.theta = theta;
@@ -165,7 +171,13 @@ done:
 
 int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta, const ArScenario *s,
                    ArDescentResult *out) {
-    return ard_run(t, wk, r, theta, s, out, NULL);
+    return ard_run(t, wk, r, theta, s, out, NULL, 0);
+}
+
+int ar_descent_stowed(const ArTables *t, ArWork *wk, const ArRotor *r, const ArScenario *s, ArDescentResult *out) {
+    ArScenario so = *s;
+    so.output_dt = 0.; /* no table */
+    return ard_run(t, wk, r, 0., &so, out, NULL, 1);
 }
 
 void ar_descent_free(ArDescentResult *out) {

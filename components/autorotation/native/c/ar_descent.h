@@ -119,6 +119,11 @@ typedef struct {
 int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta, const ArScenario *s,
                    ArDescentResult *out);
 void ar_descent_free(ArDescentResult *out);
+/* the scenario's free fall only, rotor stowed, from (h0, v0) to t_deploy or the ground (the 6-DOF
+ * descent's first phase, simulation/six_dof_compiled.py): the state at its end in touchdown_time,
+ * touchdown_speed, omega_touchdown, landing_x/y, touchdown_vx/vy; landed if it reached the ground;
+ * no table */
+int ar_descent_stowed(const ArTables *t, ArWork *wk, const ArRotor *r, const ArScenario *s, ArDescentResult *out);
 
 /* The descent kept for sampling at any time (descent.fmu): ar_descent_run_kept runs as ar_descent_run
  * and, when it succeeds, keeps in *kept (else NULL) its accepted steps' dense output, its segments

@@ -128,8 +128,8 @@ struct ArDescentKept { Model m; ArRotor rotor; ArScenario s; Steps store; Segmen
 /* the run's steps, segments and model (with its own rotor and scenario) move into *kept */
 void ard_keep_descent(ArDescentKept **kept, const Model *m, const ArRotor *rotor, const ArScenario *s,
                       Steps *store, const Segment *seg, int n_seg, ArDescentResult *out);
-/* the descent (ar_descent.c), its steps kept if kept is not NULL */
+/* the descent (ar_descent.c), its steps kept if kept is not NULL; stowed_only: the free fall only */
 int ard_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta, const ArScenario *s,
-            ArDescentResult *out, ArDescentKept **kept);
+            ArDescentResult *out, ArDescentKept **kept, int stowed_only);
 
 #endif

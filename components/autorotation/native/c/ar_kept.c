@@ -10,7 +10,7 @@
 int ar_descent_run_kept(const ArTables *t, ArWork *wk, const ArRotor *r, double theta, const ArScenario *s,
                         ArDescentResult *out, ArDescentKept **kept) {
     *kept = NULL;
-    return ard_run(t, wk, r, theta, s, out, kept);
+    return ard_run(t, wk, r, theta, s, out, kept, 0);
 }
 
 void ard_keep_descent(ArDescentKept **kept, const Model *m, const ArRotor *rotor, const ArScenario *s,

@@ -286,9 +286,16 @@ def rotor_footprint(design: Design, samples: dict, base: Scenario = Scenario(), 
                 out.setdefault(k, np.empty(n))[idx] = v
         return out
     six = base.dof == 6
+    land = lambda th, sc: rotor_landing(replace(design, theta_rad=float(th)), sc, rtol=rtol,
+                                        backend="numpy" if not six else backend, **six_dof_kw)
     with quiet():   # a Monte Carlo: the flags are no business of each sample's
-        rows = [rotor_landing(replace(design, theta_rad=float(th)), sc, rtol=rtol, backend="numpy" if not six
-                              else backend, **six_dof_kw) for th, sc in zip(theta, scen)]
+        if six and backend != "numpy" and n > 1:   # the compiled 6-DOF: its C releases the GIL
+            from concurrent.futures import ThreadPoolExecutor
+            from ..native.descent import default_threads
+            with ThreadPoolExecutor(threads or default_threads()) as pool:   # a kernel per thread
+                rows = list(pool.map(land, theta, scen))
+        else:
+            rows = [land(th, sc) for th, sc in zip(theta, scen)]
     keys = LANDING_KEYS + (("max_tilt_deg",) + DIVERGED_KEYS if six else ())
     out = {k: np.array([r[k] for r in rows], dtype=float) for k in keys}
     if six:

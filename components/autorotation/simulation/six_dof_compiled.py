@@ -17,6 +17,7 @@ agree to a few hundred times rtol (tests/test_six_dof_compiled.py).
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
@@ -78,6 +79,18 @@ def config(sc, flap, rtol, max_tilt_deg, spin_up_inflow_ratio, t0):
     return cfg
 
 
+_POLAR_DATA = weakref.WeakKeyDictionary()   # Polar -> its polar_data (the packaged polars are loaded once)
+
+
+def _polar_data(polar):
+    """:func:`autorotation.native.expressions.polar_data` of ``polar``, once per Polar object."""
+    from ..native.expressions import polar_data
+    data = _POLAR_DATA.get(polar)
+    if data is None:
+        data = _POLAR_DATA[polar] = polar_data(polar)
+    return data
+
+
 class _CompiledRates:
     """solve_ivp-style rates (t, s) of one segment (flap kind, theta) through the kernel."""
 
@@ -99,13 +112,12 @@ def _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_rati
     diverged reason, flare and spin-up times, the end state, the rate evaluations, the
     translation-only model of the table)."""
     from ..native import six_dof_library as lib
-    from ..native.expressions import polar_data
     from ..native.six_dof_codegen import parameters, tip_weights
     from .six_dof_phases import deployment
 
     kernel = lib.kernel(m_auto)
     segments, t, landed, n_rhs, axial, s = deployment(design, sc, m_auto, rtol, fall)
-    arrays = (parameters(m_auto), m_auto.x_sec, tip_weights(m_auto), polar_data(m_auto.rotor.polar))
+    arrays = (parameters(m_auto), m_auto.x_sec, tip_weights(m_auto), _polar_data(m_auto.rotor.polar))
     cfg = config(sc, flap, rtol, max_tilt_deg, spin_up_inflow_ratio, t)
     flare_t = spin_t = diverged = None
     s_end = s

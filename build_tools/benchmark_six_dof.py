@@ -2,6 +2,7 @@
 """The compiled 6-DOF descent against the compiled translation-only one, side by side (issue 27).
 
     PYTHONPATH=components .venv/bin/python build_tools/benchmark_six_dof.py [--repeat 3] [--rtol 1e-6]
+        [--footprint 10000] [--threads 2]
 
 For each wind (still air, ``8@270`` uniform, the 1/7 power law of 8 m/s at 10 m from 270 deg) and
 the same scenario otherwise (the default design and scenario), one process times in turn, best of
@@ -15,6 +16,12 @@ the same scenario otherwise (the default design and scenario), one process times
 and prints the ratios 6-DOF / translation-only beside the machine (cores, load average, CPU model).
 Targets: quasi-steady <= 5x, dynamic <= 20x.  A 6-DOF descent that stops at the tilt limit is
 shorter than the translation-only one: its line says so (the ratio is then per simulated second too).
+
+``--footprint N``: then N Monte Carlo footprint samples in 6-DOF (``rotor_footprint`` with
+``Scenario(dof=6)``, the default design, the 1/7 power-law wind of 8 m/s at 10 m, speed sigma 25 %,
+direction 270 +- 20 deg, seed 1, rtol 1e-5 as the footprint's default, on ``--threads`` threads):
+wall and CPU seconds, the landed and diverged counts, against the target of 10,000 in 120 s on 2
+cores.
 """
 from __future__ import annotations
 
@@ -39,6 +46,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--rtol", type=float, default=1e-6)
+    ap.add_argument("--footprint", type=int, default=0, help="6-DOF footprint samples to time (0: none)")
+    ap.add_argument("--threads", type=int, default=None, help="the footprint's threads (default: the batch's)")
     a = ap.parse_args(argv)
     from autorotation.native import six_dof_library
     from autorotation.physics.wind import WindProfile
@@ -81,8 +90,27 @@ def main(argv=None) -> int:
             print(f"  6-DOF {flap:12s} {t6 * 1e3:8.1f} ms  (C integration {c_time['t'] * 1e3:7.1f} ms, "
                   f"{s6['n_rhs_evaluations']} rate evaluations, {end})  ratio {ratio:5.2f}x  "
                   f"target <= {target:g}x: {verdict}")
+    if a.footprint:
+        footprint(a.footprint, a.threads)
     print(f"\nmachine: {machine()}")
     return 0
+
+
+def footprint(n, threads):
+    """Time n 6-DOF footprint samples (module docstring)."""
+    from autorotation.simulation.footprint import WindUncertainty, footprint_stats, rotor_footprint, sample
+    from autorotation.simulation.scenario import Design, Scenario
+
+    base = Scenario(dof=6)
+    s = sample(n, 1, WindUncertainty(speed_m_s=8.0, profile="power_law", alpha_range=(1 / 7, 1 / 7)), base=base)
+    rotor_footprint(Design(), {k: v[:2] for k, v in s.items()}, base)   # builds / loads the kernels
+    t, c = time.perf_counter(), time.process_time()
+    r = footprint_stats(rotor_footprint(Design(), s, base, threads=threads))
+    wall, cpu = time.perf_counter() - t, time.process_time() - c
+    print(f"\n6-DOF footprint, {n} samples: {wall:.1f} s wall, {cpu:.1f} s CPU ({cpu / n * 1e3:.2f} ms each; "
+          f"{n / wall:.0f} samples/s), {r['n_landed']} landed, diverged fraction {r['diverged_fraction']:.3f}; "
+          f"10,000 at this rate: {1e4 / n * wall:.0f} s wall (target <= 120 s on 2 cores: "
+          f"{'met' if 1e4 / n * wall <= 120 else 'NOT met'})")
 
 
 if __name__ == "__main__":

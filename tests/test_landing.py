@@ -38,6 +38,30 @@ def test_six_dof_footprint_is_seeded_and_reports_where_it_diverged():
     assert not _same(other["diverged_time_s"], r["diverged_time_s"])   # the seed matters
 
 
+def test_six_dof_landing_without_table_is_the_descents_summary_on_any_threads():
+    """The 6-DOF footprint's landings (simulation/six_dof_compiled.compiled_landing: no table, the
+    stowed fall in C) against the summary of the same descent with its table: deployed at the start
+    (no stowed fall), every field equal bit for bit; deployed after 1 s, the fall by RK45 in C
+    against scipy's DOP853, both at rtol 1e-8: the diverged state within 1e-6 relative (measured
+    ...).  The samples on 1 and on 2 threads: the same arrays bit for bit."""
+    from autorotation.simulation.six_dof_descent import simulate_six_dof_descent
+
+    for t_deploy, tol in ((0.0, 0.0), (1.0, 1e-6)):
+        base = Scenario(dof=6, h0_m=1500.0, t_deploy_s=t_deploy)
+        samples = fp.sample(2, seed=11, dispersion=fp.Dispersion(deploy_s=0.0), base=base)
+        runs = [fp.rotor_footprint(Design(), samples, base, rtol=1e-8, threads=n) for n in (1, 2)]
+        for k in runs[0]:
+            assert _same(runs[0][k], runs[1][k]), k
+        for j in range(2):
+            d = replace(Design(), theta_rad=Design().theta_rad + math.radians(samples["dtheta_deg"][j]))
+            s = simulate_six_dof_descent(d, fp.scenario_of(base, samples, j), rtol=1e-8, output_dt=1.0,
+                                         backend="native").summary
+            assert s["attitude_diverged"] and runs[0]["attitude_diverged"][j]
+            for k in ("time_s", "height_m", "x_m", "y_m", "horizontal_speed_m_s"):
+                assert runs[0][f"diverged_{k}"][j] == pytest.approx(s[f"attitude_diverged_{k}"], rel=tol, abs=0.0), k
+            assert runs[0]["max_tilt_deg"][j] == pytest.approx(s["max_tilt_deg"], rel=tol, abs=0.0)
+
+
 def test_zero_wind_six_dof_footprint_sample_lands_as_the_translation_only_one():
     """Without wind an upright 6-DOF descent stays upright (no tilt, no drift) and lands as the
     translation-only model: touchdown time and speed within 1e-5 relative at rtol 1e-8 (DOP853

@@ -157,6 +157,21 @@ def test_upright_compiled_descent_equals_the_compiled_translation_only_one(kerne
         assert r6[k] == 0.0, k
 
 
+def test_flap_dynamics_cost_about_the_quasi_steady_rate_evaluations(kernel_for):
+    """The whole still-air descent of the default design at rtol 1e-6 with flap dynamics (the flap
+    modes, |lambda| ~ Omega, integrated by ROS34PW2, native/c6/ar_six_dof_ros.c) takes at most 1.5x
+    the rate evaluations of the quasi-steady flapping's (RK45): measured 2,995 against 2,602, where
+    RK45 took 23,224 for the flap dynamics.  And it lands as the quasi-steady one: touchdown time and
+    speed within 1e-4 relative (measured 3e-5 and 7e-6: the flap lag and the two integrators)."""
+    run = lambda flap: simulate_six_dof_descent(Design(), Scenario(dof=6), rtol=1e-6, flap=flap, output_dt=1.0,
+                                                backend="native").summary
+    qs, dyn = run("quasi-steady"), run("dynamic")
+    assert not dyn["attitude_diverged"] and not qs["attitude_diverged"]
+    assert dyn["n_rhs_evaluations"] <= 1.5 * qs["n_rhs_evaluations"]
+    for k in ("touchdown_time_s", "touchdown_speed_m_s", "omega_touchdown_rad_s"):
+        assert dyn[k] == pytest.approx(qs[k], rel=1e-4), k
+
+
 def test_unknown_backend_is_refused():
     with pytest.raises(ValueError, match="backend must be one of"):
         simulate_six_dof_descent(Design(), replace(SHORT, dof=6), backend="fortran")

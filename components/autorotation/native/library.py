@@ -22,6 +22,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -97,27 +98,40 @@ def build(directory: Path | None = None) -> Path:
                              f"{'-portable' if variants()[0][0] == 'portable' else ''}")
     if (target / LIB_NAME).is_file():
         return target
+    return compile_library(target, LIB_NAME, codegen.write_kernel, "native kernel")
+
+
+def compile_library(target: Path, lib_name: str, write, what: str, prefix: str = ".build-", record=None) -> Path:
+    """The compile step of :func:`build` and of :func:`autorotation.native.six_dof_library.build`:
+    ``write(folder)`` writes the sources into a fresh folder beside ``target``, every ``.c`` there is
+    compiled into ``lib_name`` by the first of :func:`variants` that compiles, the folder's BUILD file
+    records the variant and the command (then ``record(folder, generate_s, compile_s)``'s lines, if
+    given), and the folder is renamed to ``target`` (atomic: concurrent first uses race harmlessly).
+    NativeUnavailable without a compiler or when no variant compiles (``what`` names the library)."""
     cc = find_compiler()
     if cc is None:
         raise NativeUnavailable("no C compiler found (set $CC or install gcc); using the numpy path")
     target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=".build-", dir=target.parent))
+    tmp = Path(tempfile.mkdtemp(prefix=prefix, dir=target.parent))
     try:
-        codegen.write_kernel(tmp)
+        t0 = time.perf_counter()
+        write(tmp)
+        t_gen = time.perf_counter() - t0
         sources = sorted(str(f) for f in tmp.glob("*.c"))
         for name, flags, libs in variants():
-            cmd = cc.split() + CFLAGS + flags + ["-o", str(tmp / LIB_NAME)] + sources + libs + ["-lm"]
+            cmd = cc.split() + CFLAGS + flags + ["-o", str(tmp / lib_name)] + sources + libs + ["-lm"]
             proc = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp)
             if proc.returncode == 0:
-                (tmp / "BUILD").write_text(f"{name}\n{' '.join(cc.split() + CFLAGS + flags + libs)}\n")
+                extra = record(tmp, t_gen, time.perf_counter() - t0 - t_gen) if record else ""
+                (tmp / "BUILD").write_text(f"{name}\n{' '.join(cc.split() + CFLAGS + flags + libs)}\n{extra}")
                 break
         else:
-            raise NativeUnavailable(f"compiling the native kernel failed ({' '.join(cmd[:2])} ...): "
+            raise NativeUnavailable(f"compiling the {what} failed ({' '.join(cmd[:2])} ...): "
                                     f"{proc.stderr.strip().splitlines()[-1] if proc.stderr else ''}")
         try:
-            tmp.rename(target)  # atomic: concurrent first uses race harmlessly
+            tmp.rename(target)
         except OSError:
-            if not (target / LIB_NAME).is_file():
+            if not (target / lib_name).is_file():
                 raise
     finally:
         if tmp.exists():

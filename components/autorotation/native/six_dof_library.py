@@ -3,8 +3,10 @@
 :func:`build` writes the translation-only kernel (:func:`.codegen.write_kernel`: its atmosphere and
 wind functions, tables, ``ar_rk45.h``), the 6-DOF's generated C (:mod:`.six_dof_codegen`) and the
 hand-written machinery of ``native/c6/`` (``ar_six_dof.c``: environment, inflow fixed point,
-Dormand-Prince 5(4) with dense output, events, phases) and compiles them into one library in the
-cache of :mod:`.library` (``$AUTOROTATION_CACHE``), in a folder named ``six-dof-<digest>-<cpu>``:
+Dormand-Prince 5(4) with dense output, events, phases; ``ar_six_dof_ros.c``: the ROS34PW2 step of
+the flap dynamics) and compiles them into one library (:func:`.library.compile_library`, the
+translation-only kernel's compile step) in the cache of :mod:`.library` (``$AUTOROTATION_CACHE``),
+in a folder named ``six-dof-<digest>-<cpu>``:
 the digest of every source (the kernel's :func:`.codegen.source_digest`, the 6-DOF model and the C
 here) and of the configuration baked into the generated loops (n_sections, n_psi, the polar's grid),
 so one library serves every design and scenario of that configuration; the CPU key and build
@@ -17,10 +19,7 @@ import ctypes
 import functools
 import hashlib
 import shutil
-import subprocess
-import tempfile
 import threading
-import time
 from pathlib import Path
 
 import numpy as np
@@ -76,7 +75,7 @@ def source_digest(model) -> str:
 
 
 _build_lock = threading.Lock()
-BUILD_LOG = "BUILD"   # the folder's record: variant, command, generated C size (bytes), seconds
+BUILD_LOG = "BUILD"   # the folder's record (library.compile_library): variant, command, generated C size (bytes), seconds
 
 
 def build(model, directory: Path | None = None) -> Path:
@@ -86,43 +85,22 @@ def build(model, directory: Path | None = None) -> Path:
               / f"six-dof-{source_digest(model)}-{library._cpu_key()}{'-portable' if portable else ''}")
     if (target / LIB_NAME).is_file():
         return target
-    cc = library.find_compiler()
-    if cc is None:
+    if library.find_compiler() is None:
         raise NativeUnavailable("no C compiler found (set $CC or install gcc)")
+
+    def write(tmp):
+        codegen.write_kernel(tmp)
+        six_dof_codegen.write(tmp, model)
+        for f in C6_DIR.glob("*.[ch]"):
+            shutil.copyfile(f, tmp / f.name)
+
+    def record(tmp, t_gen, t_compile):
+        return (f"generated_c_bytes {(tmp / 'ar_six_dof_generated.c').stat().st_size}\n"
+                f"generate_s {t_gen:.2f}\ncompile_s {t_compile:.2f}\n")
     with _build_lock:
         if (target / LIB_NAME).is_file():
             return target
-        target.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=".build-six-dof-", dir=target.parent))
-        try:
-            t0 = time.perf_counter()
-            codegen.write_kernel(tmp)
-            six_dof_codegen.write(tmp, model)
-            for f in C6_DIR.glob("*.[ch]"):
-                shutil.copyfile(f, tmp / f.name)
-            t_gen = time.perf_counter() - t0
-            sources = sorted(str(f) for f in tmp.glob("*.c"))
-            for name, flags, libs in library.variants():
-                cmd = cc.split() + library.CFLAGS + flags + ["-o", str(tmp / LIB_NAME)] + sources + libs + ["-lm"]
-                proc = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp)
-                if proc.returncode == 0:
-                    size = (tmp / "ar_six_dof_generated.c").stat().st_size
-                    (tmp / BUILD_LOG).write_text(f"{name}\n{' '.join(cc.split() + library.CFLAGS + flags + libs)}\n"
-                                                 f"generated_c_bytes {size}\ngenerate_s {t_gen:.2f}\n"
-                                                 f"compile_s {time.perf_counter() - t0 - t_gen:.2f}\n")
-                    break
-            else:
-                raise NativeUnavailable(f"compiling the 6-DOF kernel failed ({' '.join(cmd[:2])} ...): "
-                                        f"{proc.stderr.strip().splitlines()[-1] if proc.stderr else ''}")
-            try:
-                tmp.rename(target)
-            except OSError:
-                if not (target / LIB_NAME).is_file():
-                    raise
-        finally:
-            if tmp.exists():
-                shutil.rmtree(tmp, ignore_errors=True)
-    return target
+        return library.compile_library(target, LIB_NAME, write, "6-DOF kernel", ".build-six-dof-", record)
 
 
 class SixDofKernel:

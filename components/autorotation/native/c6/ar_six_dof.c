@@ -8,6 +8,7 @@
 
 #include "ar_rk45.h"
 #include "ar_six_dof_generated.h"
+#include "ar_six_dof_ros.h"
 
 #define EPS 2.220446049250313e-16
 #define DEG_PER_RAD 57.29577951308232   /* 180 / pi, numpy.degrees */
@@ -15,6 +16,13 @@
 #define RK_ORDER 4   /* the error estimator's order (scipy's RK45.error_estimator_order) */
 #define INFLOW_TOL 1e-13
 #define INFLOW_MAX_ITER 60
+/* ROS34PW2 for the flap dynamics (ar_six_dof_ros.c): the W matrix is the forward-difference Jacobian
+ * in all 20 columns, re-evaluated every ROS_JACOBIAN_STEPS accepted steps (and after a rejection with
+ * an older one).  Measured on the default design's still-air descent at rtol 1e-6 (rate
+ * evaluations, steps): RK45 23,224 / 3,132; ROS34PW2 with the 6 flap columns only, every step
+ * 18,596 / 1,787 (the stiff modes couple the flap to the body rates and the rotor speed); all 20
+ * columns every step 6,382 / 305; every 10 steps 2,995 / 317, every 30 2,751 / 324. */
+#define ROS_JACOBIAN_STEPS 10
 
 typedef int (*SdxFn)(const double **arg, double **res, long long int *iw, double *w, int mem);
 
@@ -196,6 +204,14 @@ static double event_at(void *ctx, double t) {
     return event_value(st->c, st->event, y);
 }
 
+/* the rates for sdx_ros_step: 1 (the failure cleared, a rejected step there) if not finite */
+static int ros_rates(void *ctx, const double *y, double *f) {
+    Stepper *st = (Stepper *)ctx;
+    if (ar_six_dof_rates(st->c, st->kind, y, f, NULL, NULL) == AR_OK) return 0;
+    st->c->failed = 0;
+    return 1;
+}
+
 static int push_step(ArSixDofResult *r, long *cap, const Stepper *st) {
     double *row;
     int i, j;
@@ -217,7 +233,9 @@ static int push_step(ArSixDofResult *r, long *cap, const Stepper *st) {
 }
 
 /* one segment from (t, y) with flap kind until an active event (active[e]) or t_max: scipy's RK45
- * (initial step, step control, dense output) with solve_ivp's event location (Brent, 4 eps) */
+ * (initial step, step control, dense output), with flap dynamics the Rosenbrock-W ROS34PW2
+ * (ar_six_dof_ros.c: the flap modes make the explicit steps ~1/Omega; its W matrix the finite
+ * differences in the 6 flap states' columns), with solve_ivp's event location (Brent, 4 eps) */
 static int segment(ArSixDof *c, int kind, double *t_io, double *y, const int *active, ArSixDofResult *r,
                    long *cap, long *n_total, int *end) {
     const ArSixDofConfig *k = &c->cfg;
@@ -225,6 +243,7 @@ static int segment(ArSixDof *c, int kind, double *t_io, double *y, const int *ac
     double t = *t_io, f[SDX_MAX_STATES], K[N_STAGES + 1][SDX_MAX_STATES], yn[SDX_MAX_STATES], tmp[SDX_MAX_STATES];
     double ge[N_EVENTS], gn[N_EVENTS], h_abs, scale[SDX_MAX_STATES];
     Stepper st;
+    SdxRos ros;
     st.c = c; st.kind = kind; st.n = n;
     if (ar_six_dof_rates(c, kind, y, f, NULL, NULL) != AR_OK) { *end = SDX_END_FAILED; return AR_OK; }
     for (e = 0; e < N_EVENTS; ++e) if (active[e]) ge[e] = event_value(c, e, y);
@@ -244,10 +263,21 @@ static int segment(ArSixDof *c, int kind, double *t_io, double *y, const int *ac
         h1 = (d1 <= 1e-15 && d2 <= 1e-15) ? fmax(1e-6, h0 * 1e-3) : pow(0.01 / fmax(d1, d2), 1.0 / (RK_ORDER + 1));
         h_abs = fmin(100 * h0, h1);
     }
+    memset(&ros, 0, sizeof ros);
+    ros.n = n; ros.first = 0; ros.rates = ros_rates; ros.ctx = &st; ros.rtol = k->rtol; ros.atol = k->atol;
+    ros.h_abs = h_abs; ros.n_rejected = &r->n_rejected; ros.n_total = n_total; ros.max_steps = k->max_steps;
+    ros.jac_steps = ROS_JACOBIAN_STEPS; ros.jac_age = ROS_JACOBIAN_STEPS;
     for (;;) {
         int accepted = 0, rejected = 0;
         double h = 0.0, t_new = t, err_norm;
         if (t >= k->t_max) { *end = SDX_END_T_MAX; break; }
+        if (kind == SDX_DYN) {   /* the flap dynamics: ROS34PW2, its own dense output */
+            if (!sdx_ros_step(&ros, t, k->t_max, y, f, yn, K[N_STAGES], &h, st.Q)) { *end = SDX_END_FAILED; goto done; }
+            t_new = t + h;
+            st.t_old = t; st.h = h;
+            memcpy(st.y_old, y, n * sizeof(double));
+            accepted = 1;
+        }
         while (!accepted) {
             double min_step = 10.0 * fabs(nextafter(t, INFINITY) - t);
             if (k->max_steps > 0 && *n_total >= k->max_steps) { *end = SDX_END_FAILED; goto done; }
@@ -300,9 +330,8 @@ static int segment(ArSixDof *c, int kind, double *t_io, double *y, const int *ac
                 ++r->n_rejected;
             }
         }
-        /* dense output of the step: Q = K^T P */
-        st.t_old = t; st.h = h;
-        for (i = 0; i < n; ++i) {
+        /* dense output of the RK45 step: Q = K^T P */
+        for (i = 0; kind != SDX_DYN && i < n; ++i) {
             st.y_old[i] = y[i];
             for (j = 0; j < 4; ++j) {
                 double q = 0.0;
@@ -310,6 +339,7 @@ static int segment(ArSixDof *c, int kind, double *t_io, double *y, const int *ac
                 st.Q[i][j] = q;
             }
         }
+        if (kind != SDX_DYN) { st.t_old = t; st.h = h; }
         if (push_step(r, cap, &st) != AR_OK) return AR_ENUMERIC;
         {   /* events: solve_ivp's find_active_events, the earliest root */
             double t_hit = INFINITY;

@@ -42,12 +42,12 @@ def test_six_dof_landing_without_table_is_the_descents_summary_on_any_threads():
     """The 6-DOF footprint's landings (simulation/six_dof_compiled.compiled_landing: no table, the
     stowed fall in C) against the summary of the same descent with its table: deployed at the start
     (no stowed fall), every field equal bit for bit; deployed after 1 s, the fall by RK45 in C
-    against scipy's DOP853, both at rtol 1e-8: the diverged state within 1e-6 relative (measured
-    ...).  The samples on 1 and on 2 threads: the same arrays bit for bit."""
+    against scipy's DOP853, both at rtol 1e-8: the diverged state within 1e-8 relative (measured
+    5e-12 .. 5.5e-10).  The samples on 1 and on 2 threads: the same arrays bit for bit."""
     from autorotation.simulation.six_dof_descent import simulate_six_dof_descent
 
-    for t_deploy, tol in ((0.0, 0.0), (1.0, 1e-6)):
-        base = Scenario(dof=6, h0_m=1500.0, t_deploy_s=t_deploy)
+    for t_deploy, tol in ((0.0, 0.0), (1.0, 1e-8)):
+        base = Scenario(dof=6, h0_m=1500.0, v0_m_s=10.0, t_deploy_s=t_deploy)   # (at rest: no rates)
         samples = fp.sample(2, seed=11, dispersion=fp.Dispersion(deploy_s=0.0), base=base)
         runs = [fp.rotor_footprint(Design(), samples, base, rtol=1e-8, threads=n) for n in (1, 2)]
         for k in runs[0]:

@@ -13,7 +13,10 @@ the same scenario otherwise (the default design and scenario), one process times
   (``simulate_six_dof_descent(backend="native")``), each with the time spent in the C integration
   alone (the rest: the stowed phase and the output table, in Python);
 
-and prints the ratios 6-DOF / translation-only beside the machine (cores, load average, CPU model).
+and prints the ratios 6-DOF / translation-only beside the machine (cores, load average, CPU model):
+of the wall times (the targets'), and of the process's CPU times beside them (steadier on a loaded
+machine; the translation-only descent's table runs on a second thread, so its CPU time is the
+larger).
 Targets: quasi-steady <= 5x, dynamic <= 20x.  A 6-DOF descent that stops at the tilt limit is
 shorter than the translation-only one: its line says so (the ratio is then per simulated second too).
 
@@ -34,12 +37,14 @@ from benchmark_cli import machine   # cores, load average, CPU model (/proc/cpui
 
 
 def best(fn, repeat):
-    out, times = None, []
+    """(best wall s, best CPU s of this process, the last result) over ``repeat`` runs."""
+    out, times, cpus = None, [], []
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         out = fn()
         times.append(time.perf_counter() - t)
-    return min(times), out
+        cpus.append(time.process_time() - c)
+    return min(times), min(cpus), out
 
 
 def main(argv=None) -> int:
@@ -74,22 +79,23 @@ def main(argv=None) -> int:
         sc = Scenario(wind=w)
         run3 = lambda: simulate_descent(Design(), sc, rtol=a.rtol, backend="native").summary
         run3()
-        t3, s3 = best(run3, a.repeat)
-        print(f"\n{name}: translation-only {t3 * 1e3:8.1f} ms  ({s3.get('n_rhs_evaluations', '?')} rate evaluations, "
+        t3, c3, s3 = best(run3, a.repeat)
+        print(f"\n{name}: translation-only {t3 * 1e3:8.1f} ms (CPU {c3 * 1e3:7.1f} ms)  "
+              f"({s3.get('n_rhs_evaluations', '?')} rate evaluations, "
               f"touchdown {s3['touchdown_time_s']:.2f} s)")
         for flap, target in (("quasi-steady", 5.0), ("dynamic", 20.0)):
             run6 = lambda: simulate_six_dof_descent(Design(), replace(sc, dof=6), rtol=a.rtol, flap=flap,
                                                     backend="native").summary
             run6()
-            t6, s6 = best(run6, a.repeat)
+            t6, c6, s6 = best(run6, a.repeat)
             end = (f"touchdown {s6['touchdown_time_s']:.2f} s" if not s6["attitude_diverged"] else
                    f"stopped at {s6['attitude_diverged_time_s']:.2f} s ({s6['attitude_diverged_reason']})")
             ratio = t6 / t3
             verdict = ("not comparable: the 6-DOF descent is the shorter one" if s6["attitude_diverged"] else
                        "met" if ratio <= target else "NOT met")
-            print(f"  6-DOF {flap:12s} {t6 * 1e3:8.1f} ms  (C integration {c_time['t'] * 1e3:7.1f} ms, "
-                  f"{s6['n_rhs_evaluations']} rate evaluations, {end})  ratio {ratio:5.2f}x  "
-                  f"target <= {target:g}x: {verdict}")
+            print(f"  6-DOF {flap:12s} {t6 * 1e3:8.1f} ms (CPU {c6 * 1e3:7.1f} ms)  (C integration of the last run "
+                  f"{c_time['t'] * 1e3:7.1f} ms, {s6['n_rhs_evaluations']} rate evaluations, {end})  ratio {ratio:5.2f}x "
+                  f"(CPU {c6 / c3:5.2f}x)  target <= {target:g}x: {verdict}")
     if a.footprint:
         footprint(a.footprint, a.threads)
     print(f"\nmachine: {machine()}")

@@ -109,11 +109,13 @@ def _states(kind, sol, t0, t1, output_dt, grid0, end_row):
         ys[:, 0] = sol.y[:, 0]
     if end_row:
         ys[:, -1] = sol.y[:, -1]
-    if kind == "3":   # (h, v, omega, x, y, v_x, v_y) -> the 6-DOF's layout, upright
-        h, v, om, x, y, vx, vy = ys
-        z = np.zeros_like(ts)
-        ys = np.array([x, y, h, vx, vy, -v, z + 1.0, z, z, z, z, z, z, om])
-    return ts, ys
+    return ts, (_upright(*ys) if kind == "3" else ys)
+
+
+def _upright(h, v, om, x, y, vx, vy):
+    """A stowed state (h, v, omega, x, y, v_x, v_y; arrays or numbers) in the 6-DOF's layout, upright."""
+    z = np.zeros_like(np.asarray(h, dtype=float))
+    return np.array([x, y, h, vx, vy, -v, z + 1.0, z, z, z, z, z, z, om])
 
 
 def _rows(kind, sol, t0, t1, output_dt, rhs, grid0, end_row):
@@ -143,9 +145,7 @@ def landing_of(segments, m6: SixDofModel, output_dt, landed, diverged) -> dict:
             ts, ys = _states(kind, sol, t0, t1, output_dt, grid0, end_row)
             tilt = max(tilt, float(np.max(tilt_deg(*ys[6:10]))) if ts.size else tilt)
     kind, sol, t_end = segments[-1][0], segments[-1][1], float(segments[-1][3])   # the last row: its end
-    e = sol.y[:, -1]
-    if kind == "3":   # landed stowed: (h, v, omega, x, y, v_x, v_y)
-        e = np.array([e[3], e[4], e[0], e[5], e[6], -e[1], 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, e[2]])
+    e = _upright(*sol.y[:, -1]) if kind == "3" else sol.y[:, -1]   # "3": landed in the stowed fall
     C33 = 1.0 - 2.0 * (e[7] ** 2 + e[8] ** 2)
     h = 0.0 if landed else float(e[2] - C33 * m6.mass.cg_above_base_m if kind == "6" else e[2])
     vxy = math.hypot(float(e[3]), float(e[4]))

@@ -173,35 +173,6 @@ static int jacobian(Model *m, const double *y, const double *f, int first, doubl
     return 1;
 }
 
-/* LU factorisation with partial pivoting of the 3x3 matrix a (in place); 0 if singular */
-static int lu3(double a[NY][NY], int piv[NY]) {
-    int i, j, k;
-    for (k = 0; k < NY; ++k) {
-        int p = k;
-        for (i = k + 1; i < NY; ++i) if (fabs(a[i][k]) > fabs(a[p][k])) p = i;
-        piv[k] = p;
-        if (a[p][k] == 0.) return 0;
-        if (p != k) for (j = 0; j < NY; ++j) { double tmp = a[k][j]; a[k][j] = a[p][j]; a[p][j] = tmp; }
-        for (i = k + 1; i < NY; ++i) {
-            a[i][k] /= a[k][k];
-            for (j = k + 1; j < NY; ++j) a[i][j] -= a[i][k] * a[k][j];
-        }
-    }
-    return 1;
-}
-
-static void lu3_solve(double a[NY][NY], const int piv[NY], double *b) {
-    int i, j;
-    for (i = 0; i < NY; ++i) { /* forward: L (unit diagonal) with the row swaps */
-        if (piv[i] != i) { double tmp = b[i]; b[i] = b[piv[i]]; b[piv[i]] = tmp; }
-        for (j = 0; j < i; ++j) b[i] -= a[i][j] * b[j];
-    }
-    for (i = NY - 1; i >= 0; --i) {
-        for (j = i + 1; j < NY; ++j) b[i] -= a[i][j] * b[j];
-        b[i] /= a[i][i];
-    }
-}
-
 static double clamp_factor(double fac) { return fmax(1. / RB_FAC_MAX, fmin(1. / RB_FAC_MIN, fac)); }
 
 /* one accepted ROS34PW2 step towards t_bound (0 when the step size underflows or the Jacobian's
@@ -226,7 +197,7 @@ static int ros_step(Model *m, Solver *S, double t_bound, double rtol, double ato
         h_abs = fabs(h);
         for (i = 0; i < NY; ++i)
             for (j = 0; j < NY; ++j) E[i][j] = (i == j ? 1. / (h * AR_RB_GAMMA) : 0.) - J[i][j];
-        if (!lu3(E, piv)) ok = 0;
+        if (!ar_lu(NY, &E[0][0], NY, piv)) ok = 0;
         for (k = 0; ok && k < AR_RB_STAGES; ++k) {
             if (k == 0) memcpy(fs, S->f, sizeof fs);
             else {
@@ -243,7 +214,7 @@ static int ros_step(Model *m, Solver *S, double t_bound, double rtol, double ato
                 for (j = 0; j < k; ++j) c += AR_RB_C[k][j] * K[j][i];
                 K[k][i] = fs[i] + c / h;
             }
-            lu3_solve(E, piv, K[k]);
+            ar_lu_solve(NY, &E[0][0], NY, piv, K[k]);
         }
         for (i = 0; ok && i < NY; ++i) {
             double dy = 0., e = 0.;

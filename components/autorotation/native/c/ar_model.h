@@ -228,6 +228,12 @@ double ar_pairwise_sum(const double *a, int n);
  * (the body FMU's touchdown and the fast path's flare/touchdown events) */
 double ar_brentq(double (*f)(void *ctx, double x), void *ctx, double xa, double xb, double xtol, double rtol);
 
+/* LU factorisation with partial pivoting of the n x n matrix a (row i at a + i lda) in place; 0 if
+ * singular (the Rosenbrock steps' W matrices, ar_integrators.c and c6/ar_six_dof_ros.c) */
+int ar_lu(int n, double *a, int lda, int *piv);
+/* solve (LU) x = b in place with ar_lu's factors and pivots */
+void ar_lu_solve(int n, const double *a, int lda, const int *piv, double *b);
+
 /* evaluate a casadi-generated function (ar_generated.h) on scalar or pointer inputs and outputs through
  * the work area (for glue outside ar_model.c); nonzero on failure */
 typedef int (*ArGeneratedFn)(const double **arg, double **res, long long int *iw, double *w, int mem);

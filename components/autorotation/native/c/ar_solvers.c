@@ -1,6 +1,6 @@
 /* autorotation native kernel: the model-independent numerical methods of the glue (see ar_model.h):
- * numpy's pairwise summation, scipy's Chandrupatla root finder and brentq, and the secant warm
- * start of the momentum inflow's root.  No physics here. */
+ * numpy's pairwise summation, scipy's Chandrupatla root finder and brentq, the secant warm start
+ * of the momentum inflow's root, and the LU factorisation of the Rosenbrock steps.  No physics here. */
 #include "ar_model.h"
 
 #include <float.h>
@@ -138,4 +138,34 @@ double ar_brentq(double (*f)(void *ctx, double x), void *ctx, double xa, double 
         fcur = f(ctx, xcur);
     }
     return xcur;
+}
+
+/* ------------------------------------------------------------------------------ LU (pivoted) */
+int ar_lu(int n, double *a, int lda, int *piv) {
+    int i, j, k;
+    for (k = 0; k < n; ++k) {
+        int p = k;
+        for (i = k + 1; i < n; ++i) if (fabs(a[i * lda + k]) > fabs(a[p * lda + k])) p = i;
+        piv[k] = p;
+        if (a[p * lda + k] == 0.) return 0;
+        if (p != k)
+            for (j = 0; j < n; ++j) { double tmp = a[k * lda + j]; a[k * lda + j] = a[p * lda + j]; a[p * lda + j] = tmp; }
+        for (i = k + 1; i < n; ++i) {
+            a[i * lda + k] /= a[k * lda + k];
+            for (j = k + 1; j < n; ++j) a[i * lda + j] -= a[i * lda + k] * a[k * lda + j];
+        }
+    }
+    return 1;
+}
+
+void ar_lu_solve(int n, const double *a, int lda, const int *piv, double *b) {
+    int i, j;
+    for (i = 0; i < n; ++i) { /* forward: L (unit diagonal) with the row swaps */
+        if (piv[i] != i) { double tmp = b[i]; b[i] = b[piv[i]]; b[piv[i]] = tmp; }
+        for (j = 0; j < i; ++j) b[i] -= a[i * lda + j] * b[j];
+    }
+    for (i = n - 1; i >= 0; --i) {
+        for (j = i + 1; j < n; ++j) b[i] -= a[i * lda + j] * b[j];
+        b[i] /= a[i * lda + i];
+    }
 }

@@ -18,6 +18,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "ar_model.h"   /* ar_lu */
 #include "ar_rosenbrock.h"
 
 #define RB_SAFE 0.9
@@ -25,35 +26,6 @@
 #define RB_FAC_MAX 6.0  /* h_new / h <= 6 */
 
 static double clamp_factor(double fac) { return fmax(1. / RB_FAC_MAX, fmin(1. / RB_FAC_MIN, fac)); }
-
-/* LU factorisation with partial pivoting of the n x n matrix a (in place); 0 if singular */
-static int lu(int n, double a[SDX_ROS_MAX][SDX_ROS_MAX], int *piv) {
-    int i, j, k;
-    for (k = 0; k < n; ++k) {
-        int p = k;
-        for (i = k + 1; i < n; ++i) if (fabs(a[i][k]) > fabs(a[p][k])) p = i;
-        piv[k] = p;
-        if (a[p][k] == 0.) return 0;
-        if (p != k) for (j = 0; j < n; ++j) { double tmp = a[k][j]; a[k][j] = a[p][j]; a[p][j] = tmp; }
-        for (i = k + 1; i < n; ++i) {
-            a[i][k] /= a[k][k];
-            for (j = k + 1; j < n; ++j) a[i][j] -= a[i][k] * a[k][j];
-        }
-    }
-    return 1;
-}
-
-static void lu_solve(int n, double a[SDX_ROS_MAX][SDX_ROS_MAX], const int *piv, double *b) {
-    int i, j;
-    for (i = 0; i < n; ++i) {
-        if (piv[i] != i) { double tmp = b[i]; b[i] = b[piv[i]]; b[piv[i]] = tmp; }
-        for (j = 0; j < i; ++j) b[i] -= a[i][j] * b[j];
-    }
-    for (i = n - 1; i >= 0; --i) {
-        for (j = i + 1; j < n; ++j) b[i] -= a[i][j] * b[j];
-        b[i] /= a[i][i];
-    }
-}
 
 /* the W matrix: forward differences in the columns [first, n), the others 0; 0 if the rates fail */
 static int jacobian(SdxRos *r, const double *y, const double *f) {
@@ -97,7 +69,7 @@ int sdx_ros_step(SdxRos *r, double t, double t_bound, const double *y, const dou
         h_abs = fabs(h);
         for (i = 0; i < n; ++i)
             for (j = 0; j < n; ++j) E[i][j] = (i == j ? 1. / (h * AR_RB_GAMMA) : 0.) - r->J[i][j];
-        if (!lu(n, E, piv)) ok = 0;
+        if (!ar_lu(n, &E[0][0], SDX_ROS_MAX, piv)) ok = 0;
         for (k = 0; ok && k < AR_RB_STAGES; ++k) {
             if (k == 0) memcpy(fs, f, n * sizeof *fs);
             else {
@@ -113,7 +85,7 @@ int sdx_ros_step(SdxRos *r, double t, double t_bound, const double *y, const dou
                 for (j = 0; j < k; ++j) c += AR_RB_C[k][j] * K[j][i];
                 K[k][i] = fs[i] + c / h;
             }
-            lu_solve(n, E, piv, K[k]);
+            ar_lu_solve(n, &E[0][0], SDX_ROS_MAX, piv, K[k]);
         }
         for (i = 0; ok && i < n; ++i) {
             double dy = 0., e = 0.;

@@ -80,8 +80,8 @@ DESCENT = "descent"  # descent.fmu: the compiled descent (ar_descent*.c) in C, n
 # kernel files a model needs beyond KERNEL_SOURCES, and its compiler definitions (descent.fmu runs
 # the compiled descent on the calling thread: no pthreads, so no libpthread needed on old glibc;
 # the model, its integrators, its table and the kept-steps API, not the batch)
-MODEL_SOURCES = {DESCENT: ("ar_descent.c", "ar_descent_model.c", "ar_integrators.c", "ar_table.c", "ar_kept.c",
-                           "ar_descent_internal.h", "ar_rk45.h", "ar_rosenbrock.h")}
+MODEL_SOURCES = {DESCENT: ("ar_descent.c", "ar_descent_model.c", "ar_integrators.c", "ar_ros_step.c", "ar_table.c",
+                           "ar_kept.c", "ar_descent_internal.h", "ar_ros_step.h", "ar_rk45.h", "ar_rosenbrock.h")}
 MODEL_DEFINES = {DESCENT: ["-DAR_NO_THREADS"]}
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-fvisibility=hidden", "-Wall"]
 # the oldest macOS the darwin binaries load on (LC_VERSION_MIN_MACOSX / LC_BUILD_VERSION minos; zig's

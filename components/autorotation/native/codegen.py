@@ -17,7 +17,7 @@
                         (:mod:`.oblique_sections`)
 ``ar_rk45.h``           the Dormand-Prince 5(4) tableau, dense-output matrix and step-control
                         constants of ``scipy.integrate.RK45`` (for ``ar_integrators.c``)
-``ar_rosenbrock.h``     the ROS34PW2 Rosenbrock-W tableau (transformed variables) for ``ar_integrators.c``
+``ar_rosenbrock.h``     the ROS34PW2 Rosenbrock-W tableau (transformed variables) for ``ar_ros_step.c``
 ``polar.bin``           the NACA 0012 polar (float64, little-endian, casadi's layout, then its stall angles)
 ``polar_naca0015.bin``  the NACA 0015 polar on the same grid (the rotor FMU's ``airfoil`` parameter)
 ``atmosphere_thesis.bin``, ``atmosphere_isa.bin``   the sampled atmospheres (float64 rho, T rows)
@@ -151,7 +151,7 @@ def ros34pw2() -> dict:
 
 
 def _rosenbrock_header() -> str:
-    """ROS34PW2's transformed tableau (:func:`ros34pw2`) as C arrays for ar_integrators.c."""
+    """ROS34PW2's transformed tableau (:func:`ros34pw2`) as C arrays for ar_ros_step.c."""
     t = ros34pw2()
     arr = lambda a: "{" + ", ".join("{" + ", ".join(repr(float(v)) for v in row) + "}" for row in a) + "}"
     vec = lambda a: "{" + ", ".join(repr(float(v)) for v in a) + "}"

@@ -7,8 +7,8 @@
  * the Dormand-Prince 5(4) pair with its free 4th-order dense output (the tableau, error estimate,
  * step control and initial step of scipy.integrate.RK45 / solve_ivp; Hairer, Norsett & Wanner,
  * Solving ODEs I, sec. II.4-II.6), the Rosenbrock-W method ROS34PW2 (Rang & Angermann 2005; Hairer
- * & Wanner, Solving ODEs II, sec. IV.7) with a forward-difference Jacobian of the same rates and a
- * cubic Hermite dense output, the automatic switch between the two (AR_METHOD_AUTO: ROS34PW2 where
+ * & Wanner, Solving ODEs II, sec. IV.7; its step in ar_ros_step.c) with a forward-difference
+ * Jacobian of the same rates and a cubic Hermite dense output, the automatic switch between the two (AR_METHOD_AUTO: ROS34PW2 where
  * the RK45 step is set by stability) and the events (flare at h = h_flare and touchdown at h = 0
  * located on the dense output by Brent's method to 4 eps, as solve_ivp does); ar_descent.c the
  * segments (deployment at t_deploy as a segment end, the flare); ar_table.c the output table sampled

@@ -3,7 +3,7 @@
  * ROS34PW2, the automatic switch between them, and one segment's integration with its events. */
 #include "ar_descent_internal.h"
 #include "ar_rk45.h"
-#include "ar_rosenbrock.h"
+#include "ar_ros_step.h"
 
 #include <float.h>
 #include <math.h>
@@ -147,9 +147,6 @@ void ard_dense(const Step *st, double t, double *y) {
  * momentum root at a far stage argument) rejects the step like a too large error.
  * (Rodas4, order 4(3) with 6 stages and an exact Jacobian, took as many rate evaluations here: the
  * bilinear polar table makes the rates only piecewise smooth, which caps the order that pays.) */
-#define RB_SAFE 0.9
-#define RB_FAC_MIN 0.2  /* h_new / h >= 0.2 */
-#define RB_FAC_MAX 6.0  /* h_new / h <= 6 */
 
 /* forward differences J_ij = (f_i(y + d_j e_j) - f_i(y)) / d_j for the columns j >= first,
  * d_j = sqrt(eps) max(|y_j|, 1) (m, m/s, rad/s, m/s: the states' natural scales) of the active states
@@ -173,89 +170,36 @@ static int jacobian(Model *m, const double *y, const double *f, int first, doubl
     return 1;
 }
 
-static double clamp_factor(double fac) { return fmax(1. / RB_FAC_MAX, fmin(1. / RB_FAC_MIN, fac)); }
 
-/* one accepted ROS34PW2 step towards t_bound (0 when the step size underflows or the Jacobian's
- * rates fail) */
+/* the rates for ar_ros_step: nonzero (the failure cleared) if they failed */
+static int ros_rates(void *ctx, const double *y, double *f) {
+    Model *m = (Model *)ctx;
+    ard_rates(m, y, f);
+    if (!m->failed) return 0;
+    m->failed = 0;
+    return 1;
+}
+
+/* one accepted ROS34PW2 step towards t_bound (ar_ros_step.c) with the forward-difference W matrix
+ * (0 when the step size underflows or the Jacobian's rates fail) */
 static int ros_step(Model *m, Solver *S, double t_bound, double rtol, double atol, long *n_rejected) {
-    double J[NY][NY], E[NY][NY], K[AR_RB_STAGES][NY], ys[NY], fs[NY], yn[NY], fn[NY], err[NY], scale[NY];
-    double h, t_new, h_abs, err_norm, fac, min_step = 10. * fabs(nextafter(S->t, INFINITY) - S->t);
-    const double expo = 1. / 3.; /* 1 / (the error estimate's order + 1) */
-    int i, j, k, piv[NY], rejected = 0;
+    double J[NY][NY], yn[NY], fn[NY], t_new, h;
+    ArRos r;
+    int i;
     if (!jacobian(m, S->y, S->f, 1, J)) return 0;
     { /* spectral radius of the (v, omega) block: the stiffness estimate of the automatic method */
         double tr = J[1][1] + J[2][2], det = J[1][1] * J[2][2] - J[1][2] * J[2][1], disc = 0.25 * tr * tr - det;
         S->rho = disc >= 0. ? fmax(fabs(0.5 * tr + sqrt(disc)), fabs(0.5 * tr - sqrt(disc))) : sqrt(det);
     }
-    h_abs = S->h_abs < min_step ? min_step : S->h_abs;
-    for (;;) {
-        int ok = 1;
-        if (h_abs < min_step) return 0;
-        t_new = S->t + h_abs;
-        if (t_new - t_bound > 0) t_new = t_bound;
-        h = t_new - S->t;
-        h_abs = fabs(h);
-        for (i = 0; i < NY; ++i)
-            for (j = 0; j < NY; ++j) E[i][j] = (i == j ? 1. / (h * AR_RB_GAMMA) : 0.) - J[i][j];
-        if (!ar_lu(NY, &E[0][0], NY, piv)) ok = 0;
-        for (k = 0; ok && k < AR_RB_STAGES; ++k) {
-            if (k == 0) memcpy(fs, S->f, sizeof fs);
-            else {
-                for (i = 0; i < NY; ++i) {
-                    double dy = 0.;
-                    for (j = 0; j < k; ++j) dy += AR_RB_A[k][j] * K[j][i];
-                    ys[i] = S->y[i] + dy;
-                }
-                ard_rates(m, ys, fs);
-                if (m->failed) { m->failed = 0; ok = 0; break; }
-            }
-            for (i = 0; i < NY; ++i) {
-                double c = 0.;
-                for (j = 0; j < k; ++j) c += AR_RB_C[k][j] * K[j][i];
-                K[k][i] = fs[i] + c / h;
-            }
-            ar_lu_solve(NY, &E[0][0], NY, piv, K[k]);
-        }
-        for (i = 0; ok && i < NY; ++i) {
-            double dy = 0., e = 0.;
-            for (j = 0; j < AR_RB_STAGES; ++j) { dy += AR_RB_M[j] * K[j][i]; e += AR_RB_E[j] * K[j][i]; }
-            yn[i] = S->y[i] + dy;
-            err[i] = e;
-            scale[i] = atol + fmax(fabs(S->y[i]), fabs(yn[i])) * rtol;
-            ok = isfinite(yn[i]) && isfinite(e);
-        }
-        err_norm = ok ? rms_norm(m, err, scale) : INFINITY;
-        if (err_norm < 1.) {
-            ard_rates(m, yn, fn); /* the next step's first stage f(y_1) */
-            if (m->failed) { m->failed = 0; err_norm = INFINITY; }
-        }
-        if (err_norm < 1.) {
-            fac = clamp_factor(pow(err_norm, expo) / RB_SAFE);
-            if (S->n_accepted > 0) /* Gustafsson's predictive controller (rodas.f, PRED) */
-                fac = fmax(fac, clamp_factor((S->h_acc / h_abs) * pow(err_norm * err_norm / S->err_acc, expo) / RB_SAFE));
-            S->h_acc = h_abs;
-            S->err_acc = fmax(1e-2, err_norm);
-            ++S->n_accepted;
-            if (rejected) fac = fmax(fac, 1.);
-            S->h_abs = h_abs / fac;
-            break;
-        }
-        /* rejected (a failed stage: by the largest factor) */
-        h_abs /= isfinite(err_norm) ? clamp_factor(pow(err_norm, expo) / RB_SAFE) : 1. / RB_FAC_MIN;
-        rejected = 1;
-        ++*n_rejected;
-    }
-    /* the cubic Hermite dense output in RK45's form y_0 + h (Q_0 x + Q_1 x^2 + Q_2 x^3 + Q_3 x^4) */
+    memset(&r, 0, sizeof r);
+    r.n = NY; r.norm_idx = m->active; r.n_norm = m->ny; r.rates = ros_rates; r.ctx = m;
+    r.rtol = rtol; r.atol = atol; r.h_abs = S->h_abs; r.h_acc = S->h_acc; r.err_acc = S->err_acc;
+    r.n_accepted = S->n_accepted; r.n_rejected = n_rejected;
+    if (ar_ros_step(&r, &J[0][0], NY, S->t, t_bound, S->y, S->f, yn, fn, &t_new, &h, S->last.Q) != 1) return 0;
+    S->h_abs = r.h_abs; S->h_acc = r.h_acc; S->err_acc = r.err_acc; S->n_accepted = r.n_accepted;
     S->last.t_old = S->t;
     S->last.h = h;
-    for (i = 0; i < NY; ++i) {
-        double slope = (yn[i] - S->y[i]) / h;
-        S->last.y_old[i] = S->y[i];
-        S->last.Q[i][0] = S->f[i];
-        S->last.Q[i][1] = 3. * slope - 2. * S->f[i] - fn[i];
-        S->last.Q[i][2] = S->f[i] + fn[i] - 2. * slope;
-        S->last.Q[i][3] = 0.;
-    }
+    for (i = 0; i < NY; ++i) S->last.y_old[i] = S->y[i];
     S->t = t_new;
     for (i = 0; i < NY; ++i) { S->y[i] = yn[i]; S->f[i] = fn[i]; }
     return 1;

@@ -204,7 +204,7 @@ static double event_at(void *ctx, double t) {
     return event_value(st->c, st->event, y);
 }
 
-/* the rates for sdx_ros_step: 1 (the failure cleared, a rejected step there) if not finite */
+/* the rates for ar_ros_step: 1 (the failure cleared, a rejected step there) if not finite */
 static int ros_rates(void *ctx, const double *y, double *f) {
     Stepper *st = (Stepper *)ctx;
     if (ar_six_dof_rates(st->c, st->kind, y, f, NULL, NULL) == AR_OK) return 0;
@@ -234,14 +234,15 @@ static int push_step(ArSixDofResult *r, long *cap, const Stepper *st) {
 
 /* one segment from (t, y) with flap kind until an active event (active[e]) or t_max: scipy's RK45
  * (initial step, step control, dense output), with flap dynamics the Rosenbrock-W ROS34PW2
- * (ar_six_dof_ros.c: the flap modes make the explicit steps ~1/Omega; its W matrix the finite
- * differences in the 6 flap states' columns), with solve_ivp's event location (Brent, 4 eps) */
+ * (ar_six_dof_ros.c: the flap modes make the explicit steps ~1/Omega), with solve_ivp's event
+ * location (Brent, 4 eps) */
 static int segment(ArSixDof *c, int kind, double *t_io, double *y, const int *active, ArSixDofResult *r,
                    long *cap, long *n_total, int *end) {
     const ArSixDofConfig *k = &c->cfg;
     int n = kind == SDX_DYN ? 20 : 14, i, j, s, e;
     double t = *t_io, f[SDX_MAX_STATES], K[N_STAGES + 1][SDX_MAX_STATES], yn[SDX_MAX_STATES], tmp[SDX_MAX_STATES];
     double ge[N_EVENTS], gn[N_EVENTS], h_abs, scale[SDX_MAX_STATES];
+    int all[SDX_MAX_STATES];   /* the error norm's states: all */
     Stepper st;
     SdxRos ros;
     st.c = c; st.kind = kind; st.n = n;
@@ -264,16 +265,20 @@ static int segment(ArSixDof *c, int kind, double *t_io, double *y, const int *ac
         h_abs = fmin(100 * h0, h1);
     }
     memset(&ros, 0, sizeof ros);
-    ros.n = n; ros.first = 0; ros.rates = ros_rates; ros.ctx = &st; ros.rtol = k->rtol; ros.atol = k->atol;
-    ros.h_abs = h_abs; ros.n_rejected = &r->n_rejected; ros.n_total = n_total; ros.max_steps = k->max_steps;
-    ros.jac_steps = ROS_JACOBIAN_STEPS; ros.jac_age = ROS_JACOBIAN_STEPS;
+    for (i = 0; i < n; ++i) all[i] = i;
+    ros.step.n = n; ros.step.norm_idx = all; ros.step.n_norm = n; ros.step.rates = ros_rates; ros.step.ctx = &st;
+    ros.step.rtol = k->rtol; ros.step.atol = k->atol; ros.step.h_abs = h_abs; ros.step.n_rejected = &r->n_rejected;
+    ros.step.n_tried = n_total; ros.step.max_tried = k->max_steps;
+    ros.first = 0; ros.jac_steps = ROS_JACOBIAN_STEPS; ros.jac_age = ROS_JACOBIAN_STEPS;
     for (;;) {
         int accepted = 0, rejected = 0;
         double h = 0.0, t_new = t, err_norm;
         if (t >= k->t_max) { *end = SDX_END_T_MAX; break; }
         if (kind == SDX_DYN) {   /* the flap dynamics: ROS34PW2, its own dense output */
-            if (!sdx_ros_step(&ros, t, k->t_max, y, f, yn, K[N_STAGES], &h, st.Q)) { *end = SDX_END_FAILED; goto done; }
-            t_new = t + h;
+            if (!sdx_ros_step(&ros, t, k->t_max, y, f, yn, K[N_STAGES], &t_new, &h, st.Q)) {
+                *end = SDX_END_FAILED;
+                goto done;
+            }
             st.t_old = t; st.h = h;
             memcpy(st.y_old, y, n * sizeof(double));
             accepted = 1;

@@ -1,32 +1,24 @@
-/* autorotation native kernel: one ROS34PW2 step (Rosenbrock-W) for n <= SDX_ROS_MAX states and any
- * rates, see ar_six_dof_ros.c.  No model in here. */
+/* autorotation native kernel: the 6-DOF's flap dynamics step, ROS34PW2 (native/c/ar_ros_step.c)
+ * with its W matrix: the forward-difference Jacobian of the rates in the columns [first, n),
+ * re-evaluated every jac_steps accepted steps and after a rejection with an older one.  No model. */
 #ifndef AR_SIX_DOF_ROS_H
 #define AR_SIX_DOF_ROS_H
 
-#define SDX_ROS_MAX 20
+#include "ar_ros_step.h"
 
-/* the rates f(y) of n states; 0 on success */
-typedef int (*SdxRosRates)(void *ctx, const double *y, double *f);
+#define SDX_ROS_MAX AR_ROS_MAX
 
 typedef struct {
-    int n, first;             /* states; the Jacobian's finite-difference columns [first, n) */
-    SdxRosRates rates;
-    void *ctx;
-    double rtol, atol;
-    double h_abs;             /* the step to try next (in: the first, out: the proposal) */
-    double h_acc, err_acc;    /* Gustafsson's controller: the last accepted step and its error */
-    long n_accepted;          /* accepted steps since the start (the controller's memory) */
-    long *n_rejected, *n_total, max_steps;   /* counters: rejected, accepted + rejected (<= max_steps if > 0) */
-    int jac_steps;            /* the W matrix is re-evaluated after this many accepted steps (1: every
-                                 step) and after a rejected step with an older one */
+    ArRos step;               /* the step's options and controller (n, rates, ctx, rtol, atol, h_abs, ...) */
+    int first;                /* the Jacobian's finite-difference columns [first, n), the others 0 */
+    int jac_steps;            /* re-evaluated after this many accepted steps (1: every step) */
     int jac_age;              /* accepted steps since it was evaluated (start: >= jac_steps) */
     double J[SDX_ROS_MAX][SDX_ROS_MAX];
 } SdxRos;
 
-/* one accepted step from (t, y) with f = f(y), not beyond t_bound: the end state yn, its rates fn,
- * the step taken h and the dense output Q (y(t + x h) = y + h sum_j Q[i][j] x^(j+1)); 0 if the step
+/* one accepted step from (t, y), f = f(y), not beyond t_bound (ar_ros_step's outputs); 0 if the step
  * size underflows, the step budget is used up or the Jacobian's rates fail */
 int sdx_ros_step(SdxRos *r, double t, double t_bound, const double *y, const double *f, double *yn, double *fn,
-                 double *h_out, double Q[][4]);
+                 double *t_new, double *h_out, double Q[][4]);
 
 #endif

@@ -83,8 +83,8 @@ DESCENT = "descent"  # descent.fmu: the compiled descent (ar_descent*.c) in C, n
 # the compiled descent on the calling thread: no pthreads, so no libpthread needed on old glibc;
 # the model, its integrators, its table and the kept-steps API, not the batch)
 CONTROLLER = "controller"  # controller.fmu: the closed loop's controller (ctrl_generated.c, loop_codegen.py)
-MODEL_SOURCES = {DESCENT: ("ar_descent.c", "ar_descent_model.c", "ar_integrators.c", "ar_table.c", "ar_kept.c",
-                           "ar_descent_internal.h", "ar_rk45.h", "ar_rosenbrock.h"),
+MODEL_SOURCES = {DESCENT: ("ar_descent.c", "ar_descent_model.c", "ar_integrators.c", "ar_ros_step.c", "ar_table.c",
+                           "ar_kept.c", "ar_descent_internal.h", "ar_ros_step.h", "ar_rk45.h", "ar_rosenbrock.h"),
                  CONTROLLER: ("ctrl_generated.c", "ctrl_generated.h")}
 MODEL_DEFINES = {DESCENT: ["-DAR_NO_THREADS"]}
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-fvisibility=hidden", "-Wall"]

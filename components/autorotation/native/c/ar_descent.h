@@ -7,8 +7,8 @@
  * the Dormand-Prince 5(4) pair with its free 4th-order dense output (the tableau, error estimate,
  * step control and initial step of scipy.integrate.RK45 / solve_ivp; Hairer, Norsett & Wanner,
  * Solving ODEs I, sec. II.4-II.6), the Rosenbrock-W method ROS34PW2 (Rang & Angermann 2005; Hairer
- * & Wanner, Solving ODEs II, sec. IV.7) with a forward-difference Jacobian of the same rates and a
- * cubic Hermite dense output, the automatic switch between the two (AR_METHOD_AUTO: ROS34PW2 where
+ * & Wanner, Solving ODEs II, sec. IV.7; its step in ar_ros_step.c) with a forward-difference
+ * Jacobian of the same rates and a cubic Hermite dense output, the automatic switch between the two (AR_METHOD_AUTO: ROS34PW2 where
  * the RK45 step is set by stability) and the events (flare at h = h_flare and touchdown at h = 0
  * located on the dense output by Brent's method to 4 eps, as solve_ivp does); ar_descent.c the
  * segments (deployment at t_deploy as a segment end, the flare); ar_table.c the output table sampled
@@ -119,6 +119,11 @@ typedef struct {
 int ar_descent_run(const ArTables *t, ArWork *wk, const ArRotor *r, double theta, const ArScenario *s,
                    ArDescentResult *out);
 void ar_descent_free(ArDescentResult *out);
+/* the scenario's free fall only, rotor stowed, from (h0, v0) to t_deploy or the ground (the 6-DOF
+ * descent's first phase, simulation/six_dof_compiled.py): the state at its end in touchdown_time,
+ * touchdown_speed, omega_touchdown, landing_x/y, touchdown_vx/vy; landed if it reached the ground;
+ * no table */
+int ar_descent_stowed(const ArTables *t, ArWork *wk, const ArRotor *r, const ArScenario *s, ArDescentResult *out);
 
 /* The descent kept for sampling at any time (descent.fmu): ar_descent_run_kept runs as ar_descent_run
  * and, when it succeeds, keeps in *kept (else NULL) its accepted steps' dense output, its segments

@@ -64,12 +64,13 @@ def masked(deployed, value, stowed, xp=NUMPY):
     return xp.where(deployed, value, stowed)
 
 
-def axial_rates(v, T, Q, rho, g, mass_kg, inertia_kg_m2, drag_area_m2, deployed, xp=NUMPY):
+def axial_rates(v, T, Q, rho, g, mass_kg, inertia_kg_m2, drag_area_m2, deployed, xp=NUMPY, airspeed=None):
     """(dh/dt m/s, dv/dt m/s^2, d omega/dt rad/s^2, a_v m/s^2, D_stage N) of the axial descent
     (eqs. 14, 16, 19) at descent speed v with the rotor's thrust T and torque Q (masked to 0 with the
-    rotor stowed)."""
+    rotor stowed).  ``airspeed``: the axial airspeed (m/s, down) the stage's drag sees, where a
+    vertical gust makes it differ from v (the closed loop's plant); None: v (still air)."""
     T = masked(deployed, T, 0.0, xp)
-    drag = stage_drag(rho, v, drag_area_m2, xp)
+    drag = stage_drag(rho, v if airspeed is None else airspeed, drag_area_m2, xp)
     a_v = vertical_acceleration(T, drag, mass_kg, g)
     return -v, -a_v, masked(deployed, Q / inertia_kg_m2, 0.0 * v, xp), a_v, drag
 

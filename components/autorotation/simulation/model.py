@@ -8,7 +8,6 @@ import numpy as np
 
 from ..physics import equations as eom
 from ..physics.atmosphere import get_atmosphere
-from ..physics.body import stage_drag
 from ..physics.backend import NUMPY, SCALAR
 from ..physics.oblique import oblique_performance, oblique_performance_xy
 from ..physics.rotor import Rotor, RotorGeometry
@@ -96,14 +95,15 @@ class DescentModel:
         return dh, dv, domega, eom.inflow_rate(dvi, deployed, SCALAR)
 
     def axial_loads(self, h, v, omega, theta):
-        """(T N, Q N m, D_stage N, g m/s^2) of the deployed rotor and the stage at height h, axial
-        airspeed v (down), rotor speed omega, pitch theta (arrays broadcast; ``mass_kg`` and
-        ``temperature_offset_K`` may be arrays of the same shape: one sample each)."""
+        """(T N, Q N m, rho kg/m^3, g m/s^2) of the deployed rotor at height h, axial airspeed v
+        (down), rotor speed omega, pitch theta (arrays broadcast; ``mass_kg`` and
+        ``temperature_offset_K`` may be arrays of the same shape: one sample each): the loads that
+        :func:`~autorotation.physics.equations.axial_rates` turns into the rates."""
         xp = SCALAR if np.ndim(h) == 0 else NUMPY
         h = eom.ground_height(float(h) if xp is SCALAR else h, xp)
         rho, mu, g = self.atmosphere.rho_mu_g(h, check=False, temperature_offset_K=self.temperature_offset_K)
         T, Q, _, _ = self.rotor.loads(v, omega, theta, rho, mu, *self._rotor_inputs(h, g))
-        return T, Q, stage_drag(rho, v, self.drag_area_m2), g
+        return T, Q, rho, g
 
     def rates(self, h, v, omega, theta, deployed: bool):
         """(dh/dt, dv/dt, d omega/dt) at state (h, v, omega) with pitch theta (arrays broadcast)."""

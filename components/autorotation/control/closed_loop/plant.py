@@ -1,10 +1,11 @@
-"""The plant of the closed loop: the descent model's axial rates (:meth:`DescentModel.axial_loads`:
-the same rotor, stage and atmosphere as ``simulate_descent``; no new physics) over N Monte Carlo
-samples at once, with the disturbances of the last 50 m.
+"""The plant of the closed loop: the descent model's axial loads (:meth:`DescentModel.axial_loads`:
+the same rotor, stage and atmosphere as ``simulate_descent``; no new physics) and its axial rates
+(:func:`autorotation.physics.equations.axial_rates`, eqs. 14, 16, 19) over N Monte Carlo samples at
+once, with the disturbances of the last 50 m:
 
     dh/dt = -v,   dv/dt = -((T (1 + eps_T) + D_stage)/m - g),   d omega/dt = Q / I
 with T, Q, D_stage at the *axial airspeed* v_air = v + w_up (a vertical gust w_up blowing up
-through the disk raises the inflow; ``physics.body.vertical_acceleration``).  Per sample: mass
+through the disk raises the inflow; ``axial_rates(..., airspeed=v_air)``).  Per sample: mass
 (``mass_factor`` on the descent's mass), off-standard day (temperature offset, K), inflow model and
 atmosphere model (samples are grouped by (inflow, atmosphere), one :class:`DescentModel` each,
 since these are choices of the model, not numbers).
@@ -30,7 +31,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ...physics.body import vertical_acceleration
+from ...physics.equations import axial_rates
 from ...physics.inflow import hover_induced_velocity
 from ...simulation.descent import Design, DescentModel, Scenario
 
@@ -74,6 +75,7 @@ class Plant:
             self.groups.append((idx, m))
             self.mass_kg[idx] = m.mass_kg
             self.inertia[idx] = m.rotor.inertia
+            self.drag_area_m2 = m.drag_area_m2   # the stage's, the same in every group
         rho0, _, g0 = self.atmosphere(np.zeros(n))
         self.v_h = hover_induced_velocity(self.mass_kg * g0, rho0, self.disk_area)
 
@@ -88,7 +90,7 @@ class Plant:
         return tuple(out)
 
     def loads(self, h, v_air, omega, theta):
-        """(T, Q, D_stage, g) per sample (:meth:`DescentModel.axial_loads` of each group)."""
+        """(T, Q, rho, g) per sample (:meth:`DescentModel.axial_loads` of each group)."""
         out = [np.empty(self.n) for _ in range(4)]
         for idx, m in self.groups:
             vals = m.axial_loads(h[idx], v_air[idx], omega[idx], theta[idx])
@@ -99,9 +101,11 @@ class Plant:
     def rates(self, h, v, omega, theta, w_up, eps_t):
         """(dh/dt, dv/dt, d omega/dt, a_v, f): the rates, the vertical acceleration a_v (up, m/s^2)
         and the specific force f = a_v + g that an accelerometer on the axis senses."""
-        T, Q, D, g = self.loads(h, v + w_up, omega, theta)
-        a_v = vertical_acceleration(T * (1.0 + eps_t), D, self.mass_kg, g)
-        return -v, -a_v, Q / self.inertia, a_v, a_v + g
+        v_air = v + w_up
+        T, Q, rho, g = self.loads(h, v_air, omega, theta)
+        dh, dv, domega, a_v, _ = axial_rates(v, T * (1.0 + eps_t), Q, rho, g, self.mass_kg, self.inertia,
+                                             self.drag_area_m2, True, airspeed=v_air)
+        return dh, dv, domega, a_v, a_v + g
 
 
 def _rates3(plant, gust, eps_t):

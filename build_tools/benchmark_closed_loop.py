@@ -4,13 +4,16 @@
     python build_tools/benchmark_closed_loop.py sources [--samples 1000] [--controller tracking]
     python build_tools/benchmark_closed_loop.py grade   [--samples 1000] [--controller tracking]
     python build_tools/benchmark_closed_loop.py tune    [--samples 500]
+    python build_tools/benchmark_closed_loop.py adapt   [--samples 300]
 
-speed: the nominal Monte Carlo of each non-MPC controller (step, tracking, decel), wall and CPU time
+speed: the nominal Monte Carlo of each non-MPC controller (step, tracking, decel, adaptive), wall and CPU time
 (process_time of this process plus its workers' children) and the statistics; the target is
 10,000 samples in <= 60 s on 2 cores.
-sources: the limiting error source, one at a time: perfect sensors, ideal servo and no dispersion,
-then each error source alone at its nominal size, then all of them (nominal); p50/p95/p99 of the
-touchdown speed and p99 g of each.
+sources: the limiting error source, one at a time (autorotation.studies.closed_loop.error_sources):
+perfect sensors, ideal servo and no dispersion, then each error source alone at its nominal size,
+then all of them (nominal); p50/p95/p99 of the touchdown speed and p99 g of each.
+adapt: the adaptive law's gains (control/closed_loop/adaptive.py) against the tracking law with the
+inflow model drawn: p95 overall and per inflow model.
 grade: p95 against the sensor grade (every sensor error x G, the servo and dispersions nominal).
 tune: the tracking law's speed gain k_v against p95 (nominal everything).
 mpc: the solve time of the casadi flare problem re-solved on line (the MPC of issue 28, not built
@@ -40,7 +43,7 @@ def _row(label, res, **extra):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mode", choices=("speed", "sources", "grade", "tune", "mpc"))
+    ap.add_argument("mode", choices=("speed", "sources", "grade", "tune", "mpc", "adapt"))
     ap.add_argument("--samples", type=int, default=None)
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--seed", type=int, default=0)
@@ -59,7 +62,7 @@ def main(argv=None):
     kw = dict(seed=a.seed, workers=a.workers)
     if a.mode == "speed":
         n = a.samples or 10_000
-        for name in ("step", "tracking", "decel"):
+        for name in ("step", "tracking", "decel", "adaptive"):
             c = ctrl(name)
             w0, c0 = time.perf_counter(), time.process_time()
             ch0 = os.times()
@@ -75,6 +78,9 @@ def main(argv=None):
     if a.mode == "mpc":
         _mpc(flare, ctrl("tracking"), sen, act, dsp, simulate_closed_loop)
         return
+    if a.mode == "adapt":
+        _adapt(ctrl, a.samples or 300, kw, simulate_closed_loop, dsp)
+        return
     if a.mode == "tune":
         for k_v in (0.0, 0.5, 1.0, 2.0, 4.0):
             _row(f"k_v {k_v} deg per m/s", simulate_closed_loop(ctrl("tracking", k_v_deg_per_m_s=k_v), n=n, **kw),
@@ -85,33 +91,25 @@ def main(argv=None):
             _row(f"sensor grade {g}", simulate_closed_loop(c, n=n, sensors=sen.NOMINAL.scaled(g), **kw),
                  sensor_grade=g)
         return
-    zero_s = sen.NOMINAL.scaled(0.0)
-    none = dsp.NONE
-    _row("perfect (true state, ideal servo, no dispersion)",
-         simulate_closed_loop(c, n=n, sensors=sen.PERFECT, actuator=act.IDEAL, dispersion=none, **kw))
-    _row("estimator with error-free sensors", simulate_closed_loop(c, n=n, sensors=zero_s, actuator=act.IDEAL,
-                                                                  dispersion=none, **kw))
-    N = sen.NOMINAL
-    sensor_cases = {"altimeter noise": dict(alt_noise_m=N.alt_noise_m), "altimeter bias": dict(alt_bias_m=N.alt_bias_m),
-                    "altimeter latency": dict(alt_latency_s=N.alt_latency_s),
-                    "altimeter dropouts": dict(alt_dropout=N.alt_dropout),
-                    "accelerometer noise": dict(accel_noise_density=N.accel_noise_density),
-                    "accelerometer bias": dict(accel_bias_m_s2=N.accel_bias_m_s2)}
-    for label, f in sensor_cases.items():
-        _row(label, simulate_closed_loop(c, n=n, sensors=replace(zero_s, **f), actuator=act.IDEAL,
-                                         dispersion=none, **kw))
-    _row("servo (rate, bandwidth, deadband, travel)",
-         simulate_closed_loop(c, n=n, sensors=sen.PERFECT, actuator=replace(act.NOMINAL, rigging_deg=0.0),
-                              dispersion=none, **kw))
-    D = dsp.NOMINAL
-    disp_cases = {"mass": dict(mass_fraction=D.mass_fraction), "temperature": dict(temperature_K=D.temperature_K),
-                  "rigging": dict(rigging_deg=D.rigging_deg), "trigger": dict(trigger_m=D.trigger_m),
-                  "gust": dict(gust_m_s=D.gust_m_s), "vortex ring state": dict(vrs_sigma=D.vrs_sigma),
-                  "inflow model (paper, momentum, johnson)": dict(inflow_models=("paper", "momentum", "johnson"))}
-    for label, f in disp_cases.items():
-        _row(label, simulate_closed_loop(c, n=n, sensors=sen.PERFECT, actuator=act.IDEAL,
-                                         dispersion=replace(none, **f), **kw))
-    _row("all (nominal sensors, servo, dispersions)", simulate_closed_loop(c, n=n, **kw))
+    from autorotation.studies.closed_loop import error_sources
+
+    for label, case in error_sources(inflow=True).items():
+        _row(label, simulate_closed_loop(c, n=n, sensors=case["sensors"], actuator=case["actuator"],
+                                         dispersion=case["dispersion"], **kw))
+
+
+def _adapt(ctrl, n, kw, simulate_closed_loop, dsp):
+    """The adaptive law's gains with the inflow model drawn (paper, momentum, johnson), against the
+    tracking law: p95 overall and per inflow model, g p99, P(g > limit)."""
+    from autorotation.studies.closed_loop import INFLOW_MODELS, p95_by_model
+
+    inflow = replace(dsp.NOMINAL, inflow_models=INFLOW_MODELS)
+    grid = [("tracking", {})] + [("adaptive", dict(k_i_deg_per_m=ki, k_w_deg_s_per_rad=kw_))
+                                 for ki, kw_ in ((1.0, 0.0), (2.0, 0.0), (4.0, 0.0), (2.0, 0.1))]
+    for name, gains in grid:
+        res = simulate_closed_loop(ctrl(name, **gains), n=n, dispersion=inflow, **kw)
+        by = {k: round(v, 3) for k, v in p95_by_model(res.touchdown_speed_m_s, res.samples["inflow"]).items()}
+        _row("inflow model drawn", res, **gains, p95_by_model=by)
 
 
 def _mpc(flare, ctrl, sen, act, dsp, simulate_closed_loop):

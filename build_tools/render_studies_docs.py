@@ -37,7 +37,7 @@ DOC = ROOT / "docs" / "studies.md"
 RESULTS = ROOT / "docs" / "results"
 FIGURES = ROOT / "docs" / "figures"
 ORDER = ("verification", "radius_sweep", "blades_sweep", "theta_sweep", "ga_optimisation", "flare", "optimal_flare",
-         "inflow_validation", "robust_design", "recovery_trade", "wind_drift", "stability")
+         "inflow_validation", "robust_design", "recovery_trade", "wind_drift", "stability", "closed_loop_flare")
 TITLES = dict(verification="Verification and mesh study (sections 2.2.2-2.2.3, figs. 5-7)",
               radius_sweep="Radius R (section 3.2.1, fig. 8)", blades_sweep="Number of blades N_b (section 3.2.2, fig. 9)",
               theta_sweep="Pitch theta (section 3.2.3, figs. 10-12)",
@@ -47,7 +47,8 @@ TITLES = dict(verification="Verification and mesh study (sections 2.2.2-2.2.3, f
               robust_design="Robust design and dispersion (not in the paper)",
               recovery_trade="Rotor against parachute (not in the paper)",
               wind_drift="Wind drift and the landing footprint (not in the paper)",
-              stability="Stability of the six-degree-of-freedom descent (the paper's open question)")
+              stability="Stability of the six-degree-of-freedom descent (the paper's open question)",
+              closed_loop_flare="The closed-loop flare (not in the paper)")
 
 sys.path.insert(0, str(ROOT / "components"))
 from autorotation.studies import report as rp  # noqa: E402

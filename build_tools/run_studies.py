@@ -38,7 +38,7 @@ STUDIES = ROOT / "studies"
 # encrypted (true of every local kernel; noise between the studies' lines)
 KERNEL_ARGUMENTS = ["--IPKernelApp.log_level=ERROR"]
 ORDER = ("verification", "radius_sweep", "blades_sweep", "theta_sweep", "ga_optimisation", "flare",
-         "inflow_validation", "robust_design", "recovery_trade", "wind_drift", "stability")
+         "inflow_validation", "robust_design", "recovery_trade", "wind_drift", "stability", "closed_loop_flare")
 
 
 def available_studies():

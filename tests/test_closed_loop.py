@@ -216,3 +216,74 @@ def test_cli_bad_input_exits_2_with_one_line(argv, typed, capsys):
     assert e.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and typed in err[0]
+
+
+# ------------------------------------------------------------------ the plant's rates, the adaptive law, the study's analyses
+
+
+def test_axial_rates_airspeed_moves_only_the_stage_drag():
+    """physics.equations.axial_rates: without ``airspeed`` the drag sees v (bit-identical to
+    airspeed = v); with a gust the drag is 1/2 rho Cd A v_air |v_air| and dh/dt stays -v."""
+    from autorotation.physics import equations as eom
+    from autorotation.physics.body import stage_drag
+
+    v, T, Q, rho, g, m, inertia, cda = np.array([8.0, 9.0]), 2000.0, 40.0, 1.2, 9.80665, 250.0, 3.0, 0.05
+    base = eom.axial_rates(v, T, Q, rho, g, m, inertia, cda, True)
+    same = eom.axial_rates(v, T, Q, rho, g, m, inertia, cda, True, airspeed=v)
+    assert all(np.array_equal(a, b) for a, b in zip(base, same))
+    gust = eom.axial_rates(v, T, Q, rho, g, m, inertia, cda, True, airspeed=v + 2.0)
+    assert np.array_equal(gust[0], -v) and np.array_equal(gust[2], base[2])
+    assert gust[4] == pytest.approx(stage_drag(rho, v + 2.0, cda))
+    assert gust[3] - base[3] == pytest.approx((stage_drag(rho, v + 2.0, cda) - stage_drag(rho, v, cda)) / m)
+
+
+def _schedule():
+    """A made-up optimal-flare result (the fields the tracking laws read): pitch rising 0 -> 4 deg
+    and speed falling 8 -> 0.5 m/s as the height falls 20 -> 0 m, rotor speed 80 -> 70 rad/s."""
+    from types import SimpleNamespace
+
+    h = np.linspace(20.0, 0.0, 21)
+    return SimpleNamespace(h=h, v=np.linspace(8.0, 0.5, 21), omega=np.linspace(80.0, 70.0, 21),
+                           theta=np.radians(np.linspace(0.0, 4.0, 21)), design=DESIGN, start=dict(h=20.0))
+
+
+def test_adaptive_law_is_tracking_without_its_terms_and_integrates_the_speed_error():
+    from autorotation.control.closed_loop.adaptive import AdaptiveTracking
+    from autorotation.control.closed_loop.controllers import Tracking
+
+    res = _schedule()
+    est = dict(h=np.array([25.0, 10.0, 10.0]), v=np.array([8.0, 4.25, 5.25]), omega=np.full(3, 75.0), dt=0.02)
+    plain = Tracking(res)
+    ref, _ = plain.command(plain.init(3), est, plain.p)
+    off = AdaptiveTracking(res, k_i_deg_per_m=0.0, k_w_deg_s_per_rad=0.0)
+    th, st = off.command(off.init(3), est, off.p)
+    assert np.array_equal(th, ref)                        # no adaptation: the tracking law exactly
+    law = AdaptiveTracking(res, k_i_deg_per_m=2.0, integral_max_m=0.5)
+    st = law.init(3)
+    for _ in range(50):                                   # 1 s with the errors (0, 0, +1 m/s) held
+        th, st = law.command(st, est, law.p)
+    assert st["integral"].tolist() == pytest.approx([0.0, 0.0, 0.5])   # unfired 0; on target 0; clipped
+    assert np.degrees(th - ref) == pytest.approx([0.0, 0.0, 2.0 * 0.5])
+    w = AdaptiveTracking(res, k_i_deg_per_m=0.0, k_w_deg_s_per_rad=0.1)
+    th_w, _ = w.command(w.init(3), dict(est, omega=np.full(3, 75.0 + 10.0)), w.p)
+    assert np.degrees(th_w - ref)[1:] == pytest.approx([1.0, 1.0])    # omega* (10 m) = 75 rad/s
+
+
+def test_variance_ranking_and_sensor_grade_closed_forms():
+    from autorotation.studies import closed_loop as cls
+
+    cases = cls.error_sources(inflow=False)
+    assert cls.INFLOW_LABEL not in cases and cls.INFLOW_LABEL in cls.error_sources(inflow=True)
+    assert cases[cls.ALL_LABEL]["dispersion"] == dsp.NOMINAL and cases["mass"]["dispersion"].gust_m_s == 0.0
+    rng = np.random.default_rng(0)
+    a, b = rng.uniform(-1, 1, 4000), rng.uniform(-1, 1, 4000)
+    v = {cls.NONE_LABEL: np.zeros(4000), cls.ESTIMATOR_LABEL: np.zeros(4000), "mass": 2.0 * a,
+         "rigging": b, cls.ALL_LABEL: 2.0 * a + b}
+    r = cls.variance_ranking(v, cases)
+    # additive: Var(2a) : Var(b) = 4 : 1, the sum the whole variance
+    assert r["shares"]["mass"] == pytest.approx(0.8, abs=0.02) and r["shares"]["rigging"] == pytest.approx(0.2, abs=0.02)
+    assert r["ranked"][:2] == ["mass", "rigging"] and abs(r["interaction_share"]) < 0.05
+    assert cls.grade_for_p95([0, 1, 2, 4], [0.5, 1.0, 1.5, 3.5], 2.0) == pytest.approx(2.5)
+    assert cls.grade_for_p95([0, 1], [2.5, 3.0], 2.0) is None and cls.grade_for_p95([0, 1], [0.5, 1.0], 2.0) == 1.0
+    by = cls.p95_by_model(np.r_[np.arange(100.0), np.full(100, np.nan)], np.repeat(["paper", "johnson"], 100))
+    assert by["paper"] == pytest.approx(94.05) and by["johnson"] == math.inf

@@ -54,7 +54,7 @@ def test_readme_starts_with_the_two_setup_commands():
 
 def test_docs_count_the_notebooks_and_name_no_issue_numbers():
     n = len(list((ROOT / "studies").glob("*.ipynb")))
-    words = {6: "Six", 7: "Seven", 8: "Eight", 9: "Nine", 10: "Ten", 11: "Eleven", 12: "Twelve"}
+    words = {6: "Six", 7: "Seven", 8: "Eight", 9: "Nine", 10: "Ten", 11: "Eleven", 12: "Twelve", 13: "Thirteen"}
     studies = (ROOT / "docs" / "studies.md").read_text()
     assert studies.count(f"{words[n]} papermill notebooks") == 1
     assert f"{words[n].lower()} papermill notebooks" in README

@@ -30,7 +30,7 @@ from autorotation.simulation.descent import Design, Scenario  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "studies"
 NOTEBOOKS = ("verification", "radius_sweep", "blades_sweep", "theta_sweep", "ga_optimisation", "flare",
-             "optimal_flare", "inflow_validation", "recovery_trade", "wind_drift", "stability")
+             "optimal_flare", "inflow_validation", "recovery_trade", "wind_drift", "stability", "closed_loop_flare")
 PAPER_THETAS = [-10, -5, -4, -3, -2.9, -2.8, -2]
 
 import importlib.util  # noqa: E402

@@ -144,4 +144,4 @@ class OpenLoopSchedule:
         tau = xp.where(fired, est["t"] + est["dt"] - t_fire, 0.0)
         theta = xp.where(fired, xp.interp(tau, p["t_tab"], p["theta_tab"]), p["theta_design"])
         return theta, dict(state, fired=fired, t_fire=t_fire)
-CONTROLLERS = ("step", "tracking", "decel", "open-loop")
+CONTROLLERS = ("step", "tracking", "decel", "open-loop", "adaptive")   # adaptive: adaptive.py

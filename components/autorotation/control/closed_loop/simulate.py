@@ -78,6 +78,10 @@ def make_controller(name: str, design: Design = Design(), scenario: Scenario = S
         flare = solve_optimal_flare(design, still_air(scenario))
         if not flare.converged:
             raise RuntimeError(f"the optimal flare to track did not solve: {flare.message}")
+    if name == "adaptive":
+        from .adaptive import AdaptiveTracking
+
+        return AdaptiveTracking(flare, **tuning)
     return Tracking(flare, **tuning) if name == "tracking" else OpenLoopSchedule(flare)
 
 

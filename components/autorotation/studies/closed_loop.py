@@ -54,7 +54,7 @@ def error_sources(inflow: bool = True) -> dict:
     for label, (f,) in disp_fields.items():
         value = INFLOW_MODELS if f == "inflow_models" else getattr(D, f)
         cases[label] = dict(sensors=sen.PERFECT, actuator=act.IDEAL, dispersion=replace(dsp.NONE, **{f: value}),
-                            base=NONE_LABEL)
+                            base=NONE_LABEL, in_all=f != "inflow_models")
     cases[ALL_LABEL] = dict(sensors=sen.NOMINAL, actuator=act.NOMINAL, dispersion=D, base=None)
     return cases
 
@@ -63,17 +63,18 @@ def variance_ranking(v_by_case: dict, cases: dict) -> dict:
     """The sources' shares of the touchdown-speed variance (module docstring): ``v_by_case`` maps
     each label of ``cases`` (:func:`error_sources`) to its samples' touchdown speeds (m/s).
     Returns dict(shares={label: share}, ranked=[labels, largest first], sum_variance_m2_s2,
-    all_variance_m2_s2, interaction_share = 1 - sum / all (the part no single source explains;
-    None without the all-sources case))."""
+    all_variance_m2_s2, interaction_share = 1 - (sum over the sources the all-sources case holds,
+    not the inflow model) / all: the part no single source explains; None without that case)."""
     var = {k: float(np.var(np.asarray(v, dtype=float))) for k, v in v_by_case.items()}
     own = {k: max(var[k] - (var[c["base"]] if c["base"] in var else 0.0), 0.0)
            for k, c in cases.items() if k in var and c["base"] is not None}
     total = sum(own.values())
     shares = {k: (x / total if total > 0.0 else 0.0) for k, x in own.items()}
     all_var = var.get(ALL_LABEL)
+    in_all = sum(x for k, x in own.items() if cases[k].get("in_all", True))
     return dict(shares=shares, ranked=sorted(shares, key=shares.get, reverse=True), sum_variance_m2_s2=total,
                 all_variance_m2_s2=all_var,
-                interaction_share=None if not all_var else 1.0 - total / all_var)
+                interaction_share=None if not all_var else 1.0 - in_all / all_var)
 
 
 def grade_for_p95(grades, p95_m_s, target_m_s):
@@ -99,6 +100,7 @@ def p95_by_model(v_td_m_s, models) -> dict:
     out = {}
     for k in INFLOW_MODELS:
         if np.any(m == k):   # a sample that never landed counts as infinitely fast (statistics())
-            q = float(np.percentile(np.where(np.isnan(v[m == k]), np.inf, v[m == k]), 95))
+            with np.errstate(invalid="ignore"):   # inf - inf between two never-landed samples
+                q = float(np.percentile(np.where(np.isnan(v[m == k]), np.inf, v[m == k]), 95))
             out[k] = math.inf if math.isnan(q) else q
     return out

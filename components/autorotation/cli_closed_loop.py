@@ -23,7 +23,8 @@ DESCRIPTION = ("Fly the last part of the descent (from a steady descent at --sta
                "the vortex-ring-state thrust fluctuation, sensor biases and noise).  Controllers: step "
                "(the paper's flare fired on the sensed height), tracking (the optimal flare's schedule "
                "by feedback, gain-scheduled on height), decel (constant-deceleration law), open-loop "
-               "(the optimal schedule against time, no feedback).  docs/closed_loop.md.")
+               "(the optimal schedule against time, no feedback), adaptive (tracking plus the integral of the "
+               "speed error, against the inflow model's model-form error).  docs/closed_loop.md.")
 
 
 def register(sub):

@@ -27,7 +27,6 @@ Everything is deterministic: the same core gives the same bytes (``tests/test_na
 from __future__ import annotations
 
 import hashlib
-import math
 import shutil
 
 import numpy as np

@@ -50,7 +50,7 @@ from .descent import output_times
 from .gust_response import response_fields
 from .scenario import Design, Scenario
 from .six_dof import SixDofModel, with_flap_states
-from .six_dof_phases import deployment, euler_deg, finish, tilt_deg   # noqa: F401 (euler_deg as before)
+from .six_dof_phases import deployment, finish, tilt_deg
 
 TILT_LIMIT_DEG = 15.0
 SPIN_UP_INFLOW_RATIO = 0.2

@@ -74,6 +74,6 @@ def test_trade_and_wind_study_give_the_same_rotor_drift():
 def test_landing_refuses_six_dof_options_for_dof_3_and_unknown_engines():
     with pytest.raises(ValueError, match="dof=3"):
         rotor_landing(Design(), Scenario(), max_tilt_deg=10.0)
-    with pytest.raises(ValueError, match="no 6-DOF descent"):
+    with pytest.raises(ValueError, match="backend must be one of"):
         rotor_landing(Design(), Scenario(dof=6), backend="gpu")
     assert math.isnan(rotor_landing(Design(), Scenario(h0_m=200.0))["diverged_x_m"])

@@ -10,7 +10,7 @@ The engine follows ``Scenario.dof``, as the translation-only path's follows ``ba
 * ``dof=6``: :func:`~.six_dof_descent.simulate_six_dof_descent` (the rigid stage with its flapping
   rotor after deployment): ``backend`` "native" the compiled 6-DOF (:mod:`.six_dof_compiled`),
   "numpy" scipy DOP853 on the numpy model, "auto" the compiled one where a C compiler is
-  (:data:`SIX_DOF_ENGINES`).
+  (:data:`~.six_dof_descent.BACKENDS`, which that function checks).
 
 The landing fields (SI): landing_x_m, landing_y_m (m east, north of the start's ground track),
 drift_m, touchdown_time_s, touchdown_speed_m_s (vertical, > 0 down), touchdown_horizontal_speed_m_s
@@ -36,14 +36,6 @@ LANDING_KEYS = ("landing_x_m", "landing_y_m", "drift_m", "touchdown_time_s", "to
                 "touchdown_horizontal_speed_m_s")
 DIVERGED_KEYS = ("diverged_time_s", "diverged_height_m", "diverged_x_m", "diverged_y_m",
                  "diverged_horizontal_speed_m_s")
-SIX_DOF_ENGINES = ("auto", "numpy", "native")   # simulate_six_dof_descent's backends
-
-
-def _six_dof_engine(backend: str) -> str:
-    if backend not in SIX_DOF_ENGINES:
-        raise ValueError(f"backend {backend!r} has no 6-DOF descent here (available: "
-                         f"{', '.join(SIX_DOF_ENGINES)}); use backend='numpy' or 'auto'")
-    return backend
 
 
 def rotor_landing(design: Design = Design(), scenario: Scenario = Scenario(), rtol: float = 1e-5,
@@ -62,7 +54,7 @@ def rotor_landing(design: Design = Design(), scenario: Scenario = Scenario(), rt
         return out
     from .six_dof_descent import simulate_six_dof_descent   # it builds on .descent: imported here
 
-    s = simulate_six_dof_descent(design, sc, rtol=rtol, output_dt=output_dt, backend=_six_dof_engine(backend),
+    s = simulate_six_dof_descent(design, sc, rtol=rtol, output_dt=output_dt, backend=backend,
                                  **six_dof_kw).summary
     diverged = bool(s["attitude_diverged"])
     nan_or = lambda v: math.nan if v is None else float(v)

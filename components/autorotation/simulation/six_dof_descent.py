@@ -102,13 +102,13 @@ def simulate_six_dof_descent(design: Design = Design(), scenario: Scenario = Sce
     one-line warning of the reason); ``progress`` is called on the numpy path only."""
     if not (np.isfinite(max_tilt_deg) and 0.0 < max_tilt_deg < 90.0):
         raise ValueError(f"max_tilt_deg must lie in (0, 90) deg, got {max_tilt_deg!r}")
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     wall = time.perf_counter()
     sc = scenario.validate()
     m_auto = SixDofModel(design, sc, hub=hub, flap=flap, **model_kw)   # checks the inflow options it supports
     m_flare = None if sc.flare_height_m is None else SixDofModel(
         replace(design, theta_rad=sc.flare_theta_rad), sc, hub=hub, flap=flap, **model_kw)
-    if backend not in BACKENDS:
-        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if backend == "native" and m_auto.disturbances:
         raise ValueError("the compiled 6-DOF descent takes no gusts or turbulence yet: use backend='numpy'")
     if backend == "auto" and m_auto.disturbances:

@@ -350,6 +350,8 @@ WIND_FILES = {  # name -> content of a wind profile that must be refused, and wh
     (["cosim", "--radius", "1e300"], "got 1e300", "--radius must be <= 10 m"),
     (["optimal-flare", "--radius=1e10"], "got 1e10", "--radius must be <= 10 m"),
     (["descent", "--chord", "1.5", "--radius", "5"], "got 1.5", "the section polar's tables end at Re = 2e7"),
+    (["descent", "--vx0", "-inf"], "--vx0 -inf", "the horizontal start velocity must be finite"),  # once argparse's
+    (["descent", "--vy0", "-1e3"], "--vy0 -1e3", "must be <= 500 m/s"),   # "expected one argument" and its usage
     (["cosim", "--nb", "64", "--chord", "0.1", "--radius", "1.9"], "--nb 64, --chord 0.1, --radius 1.9",
      "the solidity N_b c / (pi R) must be <= 1"),
     (["descent", "--tip-loss"], "'paper'", "'momentum', 'johnson', 'castles_gray-calibrated'"),

@@ -415,11 +415,24 @@ def register_descent(sub):
     d.set_defaults(func=cmd_descent)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with every negative number a value, not an option: ``--vx0 -inf``, ``--v0 -1e3``
+    (argparse's own pattern takes only -12 and -1.5, so ``-inf`` read as an unknown flag and gave
+    "expected one argument"); no option of this command line looks like a number.  Python 3.11's
+    argparse reads the pattern from ``_negative_number_matcher`` (the sub-parsers are this class)."""
+
+    _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = self._NEGATIVE_NUMBER
+
+
 def build_parser(command=None):
     """The parser; with ``command`` (the sub-command typed; "" none) only that sub-command's
     options are built (the others are listed by name: their options import what they need, e.g. the FMI
     coupling tables), which keeps ``--version`` and ``--help`` free of numpy."""
-    p = argparse.ArgumentParser(prog="autorotation", description=DESCRIPTION)
+    p = _Parser(prog="autorotation", description=DESCRIPTION)
     p.add_argument("--version", action="version", version=f"autorotation {__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (help_, register) in COMMANDS.items():

@@ -1,6 +1,7 @@
 """Descent simulation: the paper's qualitative findings, convergence, batch mode, CLI, bad input."""
 import json
 import math
+import re
 import subprocess
 import sys
 
@@ -155,6 +156,20 @@ def test_batch_mode_matches_single_descents():
 def test_bad_design_rejected(kw, name):
     with pytest.raises(ValueError, match=name):
         simulate_descent(Design(**kw))
+
+
+@pytest.mark.filterwarnings("ignore:overflow:RuntimeWarning")   # the numpy geometry's pi R^2 on the way
+@pytest.mark.parametrize("backend", ["native", "numpy"])
+@pytest.mark.parametrize("radius_m, field", [(1e200, "blade_mass_kg is inf"), (1e100, "inertia_kg_m2 is inf")])
+def test_a_radius_that_overflows_the_mass_model_is_a_value_error(backend, radius_m, field):
+    """The thesis fit N_b 0.4 R^2.6 overflows a float64 from R ~ 1e118 m, its inertia (~R^4.6) from
+    ~1e67 m: once an IndexError (1e200: NaN rates, an empty table) or a rotor of infinite inertia
+    that never turned (1e100), now a ValueError naming radius_m and its value before any integration."""
+    if backend == "native":
+        pytest.importorskip("autorotation.native.descent")
+    with pytest.raises(ValueError, match=re.escape(f"radius_m must give a finite rotor mass, got {radius_m:g} m:")
+                       + ".*" + field):
+        simulate_descent(Design(radius_m=radius_m), backend=backend)
 
 
 @pytest.mark.parametrize("kw,name", [(dict(h0_m=250_000.0), "h0_m"), (dict(h0_m=-5.0), "h0_m"),

@@ -242,17 +242,31 @@ def mass_properties(structure: BladeStructure, nb, radius_m, chord_m, root_cutou
 def mass_breakdown(mass_model: str, structure: BladeStructure, nb, radius_m, chord_m, root_cutout_m) -> dict:
     """blade_mass_kg, mechanism_mass_kg, recovery_mass_kg, inertia_kg_m2 of (arrays of) designs under
     ``mass_model``: "thesis" (:mod:`autorotation.physics.body`, chord-free) or "structural" (this
-    module, ``structure``)."""
+    module, ``structure``).  ValueError naming ``radius_m`` where a mass or the inertia is not
+    finite (the thesis fit grows as R^2.6, its inertia as R^4.6: they overflow a float64 from
+    R ~ 1e67 m), instead of the NaN rates that would follow."""
     check_mass_model(mass_model, structure)
-    if mass_model == "structural":
-        out = mass_properties(structure, nb, radius_m, chord_m, root_cutout_m)
-        out.pop("mass_per_length_kg_m")
-        return out
-    shape = np.broadcast_shapes(*(np.shape(v) for v in (nb, radius_m, chord_m, root_cutout_m)))
-    out = dict(blade_mass_kg=body.blade_mass(nb, radius_m), mechanism_mass_kg=body.control_mass(radius_m),
-               recovery_mass_kg=body.recovery_mass(nb, radius_m),
-               inertia_kg_m2=body.rotor_inertia(nb, radius_m, chord_m))
-    return {k: np.broadcast_to(v, shape) if shape else v for k, v in out.items()}
+    R = np.asarray(radius_m, dtype=float)   # numpy floats: an overflow gives inf, checked below
+    with np.errstate(over="ignore", invalid="ignore"):
+        if mass_model == "structural":
+            out = mass_properties(structure, nb, R, chord_m, root_cutout_m)
+            out.pop("mass_per_length_kg_m")
+            return _finite_masses(out, mass_model, R)
+        shape = np.broadcast_shapes(*(np.shape(v) for v in (nb, R, chord_m, root_cutout_m)))
+        out = dict(blade_mass_kg=body.blade_mass(nb, R), mechanism_mass_kg=body.control_mass(R),
+                   recovery_mass_kg=body.recovery_mass(nb, R), inertia_kg_m2=body.rotor_inertia(nb, R, chord_m))
+    return _finite_masses({k: np.broadcast_to(v, shape) if shape else v for k, v in out.items()}, mass_model, R)
+
+
+def _finite_masses(out: dict, mass_model: str, radius_m) -> dict:
+    """``out`` (kg, kg m^2) if every mass and the inertia are finite, else ValueError naming the
+    largest ``radius_m`` (m) and the first non-finite field."""
+    for name, value in out.items():
+        if not np.all(np.isfinite(value)):
+            raise ValueError(f"radius_m must give a finite rotor mass, got {np.max(radius_m):g} m: the "
+                             f"{mass_model!r} mass model's {name} is {np.max(value):g} there (the command "
+                             "line and the studies take radius_m <= 10 m, check_design_envelope)")
+    return out
 
 
 def summary_fields(mass_model: str, structure: BladeStructure, design, blade_mass_kg, total_mass_kg,

@@ -184,7 +184,9 @@ def simulate_descent(design: Design = Design(), scenario: Scenario = Scenario(),
     reason = ("a theta_schedule" if theta_schedule is not None else
               f"method={method!r}" if method is not None else None)
     if _use_native(backend, design.nb, design.n_sections, reason):
-        res = _simulate_descent_native(design, scenario.validate(), rtol, output_dt)
+        sc = scenario.validate()
+        sc.recovery_mass_kg(design.nb, design.radius_m, design.chord_m, design.root_cutout_m)  # finite (ValueError)
+        res = _simulate_descent_native(design, sc, rtol, output_dt)
     else:
         res = _simulate_descent_numpy(design, scenario, rtol, method, output_dt, theta_schedule, geom)
     warn_flags(res.summary)   # stalled_descent, rotor_reversed: as the CLI warns (simulation/flags.py)

@@ -352,6 +352,8 @@ WIND_FILES = {  # name -> content of a wind profile that must be refused, and wh
     (["descent", "--chord", "1.5", "--radius", "5"], "got 1.5", "the section polar's tables end at Re = 2e7"),
     (["descent", "--vx0", "-inf"], "--vx0 -inf", "the horizontal start velocity must be finite"),  # once argparse's
     (["descent", "--vy0", "-1e3"], "--vy0 -1e3", "must be <= 500 m/s"),   # "expected one argument" and its usage
+    (["optimal-flare", "--h0", "25"], "--h0 25 m", "before the rotor deploys, so the flare never starts: --h0 "
+                                                    "must exceed ~66.8 m (--flare-height 20 m"),
     (["cosim", "--nb", "64", "--chord", "0.1", "--radius", "1.9"], "--nb 64, --chord 0.1, --radius 1.9",
      "the solidity N_b c / (pi R) must be <= 1"),
     (["descent", "--tip-loss"], "'paper'", "'momentum', 'johnson', 'castles_gray-calibrated'"),

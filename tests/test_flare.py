@@ -4,6 +4,7 @@ import contextlib
 import io
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -326,6 +327,21 @@ def test_cli_impossible_limit_exits_1_with_a_report():
     assert rc == 1
     d = json.loads(out)
     assert d["success"] is False and "peak deceleration" in d["message"]
+
+
+@pytest.mark.filterwarnings("ignore::autorotation.simulation.flags.StalledDescentWarning")
+def test_a_release_too_low_for_the_flare_names_the_least_h0():
+    """From 60 m the GA design deploys at 13.3 m (46.7 m of free fall in 3.09 s), below the 20 m
+    flare height; the error's least h0_m (flare height + that drop, ~66.7 m) is where the flare
+    becomes possible: 0.5 m above it the flare starts at 20 m."""
+    from autorotation.control.references import no_flare_descent
+
+    with pytest.raises(ValueError, match=r"h0_m 60 m: the rotor deploys at 13\.\d m, below flare_height_m 20 m") as e:
+        no_flare_descent(Design(), Scenario(h0_m=60.0), 20.0)
+    h_min = float(re.search(r"h0_m must exceed ~([\d.]+) m", str(e.value)).group(1))
+    assert 60.0 < h_min < 70.0
+    _, start = no_flare_descent(Design(), Scenario(h0_m=h_min + 0.5), 20.0)
+    assert start["h"] == pytest.approx(20.0, abs=1e-6)
 
 
 def test_cli_bad_option_is_a_one_line_error(capsys):

@@ -36,10 +36,32 @@ def no_flare_descent(design: Design, scenario: Scenario, flare_height_m: float,
                            rtol=rtol, backend="auto" if scenario.horizontal else "numpy")
     t_f = res.summary["flare_start_time_s"]
     if t_f is None:
-        raise ValueError(f"the descent never reaches the flare height {flare_height_m:g} m")
+        raise _no_flare_start(res, scenario, flare_height_m)
     i = int(np.flatnonzero(res.table["t"] == t_f)[0])
     start = {k: float(res.table[k][i]) for k in ("t", "h", "v", "omega", "theta", "a_v", "v_i")}
     return res, start
+
+
+def _no_flare_start(res, scenario: Scenario, flare_height_m: float) -> ValueError:
+    """Why a descent has no flare start (one line, in the core's parameter names, which the command
+    line maps to its flags): the rotor must deploy above the flare height, and ``h0_m`` must exceed
+    the flare height plus the drop of the free fall over ``t_deploy_s`` (h0_m less the deployment
+    height where the rotor deployed, else the drag-free v0 t + g t^2 / 2, an upper bound)."""
+    s, sc, hf = res.summary, scenario, float(flare_height_m)
+    deployed = bool(np.any(np.asarray(res.table["deployed"]) > 0))
+    drop = (sc.h0_m - s["deploy_height_m"] if deployed else
+            sc.v0_m_s * sc.t_deploy_s + 0.5 * G0 * sc.t_deploy_s ** 2)
+    fix = (f"h0_m must exceed ~{hf + drop:.1f} m (flare_height_m {hf:g} m + ~{drop:.1f} m of free fall "
+           f"over t_deploy_s {sc.t_deploy_s:g} s), or t_deploy_s be shorter")
+    if not deployed:
+        return ValueError(f"h0_m {sc.h0_m:g} m: the stage lands after {s['touchdown_time_s']:.2f} s of free "
+                          f"fall, before the rotor deploys, so the flare never starts: {fix}")
+    if s["deploy_height_m"] <= hf:
+        return ValueError(f"h0_m {sc.h0_m:g} m: the rotor deploys at {s['deploy_height_m']:.1f} m, below "
+                          f"flare_height_m {hf:g} m, so the flare never starts: {fix}, or flare_height_m "
+                          f"lie below {s['deploy_height_m']:.1f} m")
+    return ValueError(f"the descent never reaches the flare height {hf:g} m (it ends at "
+                      f"{float(res.table['h'][-1]):.1f} m after {s['touchdown_time_s']:.1f} s)")
 
 
 @functools.lru_cache(maxsize=32)

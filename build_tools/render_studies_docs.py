@@ -12,8 +12,8 @@ full-size run's results JSON with its parameters and meta.  ``--from DIR`` first
 full-size parameters).  The blocks between ``<!-- BEGIN GENERATED: key -->`` and ``<!-- END GENERATED: key -->``
 are replaced: ``parameters`` (every notebook's parameters cell), ``summary`` (verdict counts and
 wall times), ``<study>`` (numbers, figures and verdicts).  tests/test_studies.py checks that the docs match
-the committed JSON, that the JSON comes from default parameters and that its verdicts are the ones
-the notebooks now produce.
+the committed JSON and that the JSON comes from default parameters, tests/test_studies_*.py that its
+verdicts are the ones the notebooks now produce.
 
 Figures: a notebook saves each figure with ``rep.figure(...)`` as ``figures/<study>-<name>.png`` in
 its working directory and records it (name, file, caption, the paper's figure) in its report.

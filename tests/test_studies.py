@@ -1,13 +1,13 @@
 """The studies (studies/*.ipynb) executed with papermill at quick size, and their support code.
 
-Each notebook runs once per test session (module-scoped fixtures) through build_tools/run_studies.py
-(``--quick --no-html``) with *every* parameter its parameters cell declares passed explicitly as
-``-p name=value`` (its default, or a cheaper value where noted), so each declared parameter is shown to
-pass through run_studies.py and papermill into the notebook; the tests
-assert on the results JSON what the study establishes in our model (trends, optima, the paper's
-findings the model reproduces -- and, where it disagrees with the paper, what the model computes,
-see docs/studies.md).  Bad parameters must stop a notebook at its validation cell with a clear
-message.  The sweep runner must give the same numbers on a Dask LocalCluster as in-process.
+This file: the notebooks' hygiene (committed clean, every declared parameter seen by papermill), the
+committed full-size results and docs/studies.md generated from them, bad parameters stopping a
+notebook at its validation cell with a clear message, and the support code (the sweep runner must
+give the same numbers on a Dask LocalCluster as in-process).  The notebooks' quick runs, and what
+their results JSON establishes in our model (trends, optima, the paper's findings the model
+reproduces -- and, where it disagrees with the paper, what the model computes, see
+docs/studies.md), are one file per notebook group, tests/test_studies_*.py, so that the two
+pytest-xdist workers share them (their runner: tests/studies_helpers.py).
 """
 from __future__ import annotations
 
@@ -18,105 +18,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-papermill = pytest.importorskip("papermill")
-
-from autorotation.studies import parameters as prm  # noqa: E402
-from autorotation.studies import execution as exe  # noqa: E402
-from autorotation.studies import analyses as ana  # noqa: E402
-from autorotation.studies.results import write_results  # noqa: E402
-from autorotation.studies import report as rp  # noqa: E402
-from autorotation.simulation.descent import Design, Scenario  # noqa: E402
-
-ROOT = Path(__file__).resolve().parents[1]
-STUDIES = ROOT / "studies"
-NOTEBOOKS = ("verification", "radius_sweep", "blades_sweep", "theta_sweep", "ga_optimisation", "flare",
-             "optimal_flare", "inflow_validation", "recovery_trade", "wind_drift", "stability")
-PAPER_THETAS = [-10, -5, -4, -3, -2.9, -2.8, -2]
-
-import importlib.util  # noqa: E402
-
-_spec = importlib.util.spec_from_file_location("run_studies", ROOT / "build_tools" / "run_studies.py")
-run_studies = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(run_studies)
-_spec = importlib.util.spec_from_file_location("render_studies_docs", ROOT / "build_tools" / "render_studies_docs.py")
-render_docs = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(render_docs)
-
-
-def execute(name, tmp_dir, **parameters):
-    """Run studies/<name>.ipynb in ``tmp_dir`` (its CWD); returns the results JSON document."""
-    tmp_dir = Path(tmp_dir)
-    results = tmp_dir / f"{name}_results.json"
-    params = dict(quick=True, results_json=str(results))
-    params.update(parameters)
-    papermill.execute_notebook(str(STUDIES / f"{name}.ipynb"), str(tmp_dir / f"{name}_out.ipynb"),
-                               parameters=params, kernel_name="python3", cwd=str(tmp_dir),
-                               progress_bar=False, log_output=False,
-                               extra_arguments=run_studies.KERNEL_ARGUMENTS)
-    doc = json.loads(results.read_text())
-    doc["run_dir"] = str(tmp_dir)   # the run's folder (its results_json is relative to it)
-    return doc
-
-
-def run_through_run_studies(name, tmp_dir, **overrides):
-    """Run one notebook with ``run_studies.py --quick`` passing every declared parameter (except
-    quick and results_json, which the runner sets) as ``-p name=value``; returns the results JSON."""
-    declared = rp.parameter_cell(STUDIES / f"{name}.ipynb")
-    args = ["--quick", "--no-html", "--only", name, "--out", str(tmp_dir)]
-    for k, p in declared.items():
-        if k in ("quick", "results_json"):
-            continue
-        args += ["-p", f"{k}={overrides.get(k, p['default'])!r}"]
-    assert run_studies.main(args) == 0, (Path(tmp_dir) / "summary.json").read_text()
-    summary = json.loads((Path(tmp_dir) / "summary.json").read_text())
-    assert summary[0]["status"] == "ok" and summary[0]["not_declared"] == []
-    doc = json.loads((Path(tmp_dir) / f"{name}_results.json").read_text())
-    for k in declared:  # every declared parameter arrived (the effective values are recorded)
-        assert k in doc["parameters"], k
-    assert doc["parameters"]["results_json"] == f"{name}_results.json"   # relative: no machine path recorded
-    doc["run_dir"] = str(tmp_dir)
-    return doc
-
-
-def _fixture(name, **overrides):
-    @pytest.fixture(scope="module")
-    def run(tmp_path_factory):
-        return run_through_run_studies(name, tmp_path_factory.mktemp(name), **overrides)
-    return run
-
-
-verification = _fixture("verification")
-radius = _fixture("radius_sweep")
-blades = _fixture("blades_sweep")
-theta = _fixture("theta_sweep")
-ga = _fixture("ga_optimisation", popsize=2)   # 8 per generation (not the quick 16): popsize passes
-flare = _fixture("flare")
-optimal_flare = _fixture("optimal_flare")
-stability = _fixture("stability")
-
-
-def cosimulation_expected():
-    """True where the FMU co-simulation must run: the committed FMUs (fmus/, in git) carry binaries for
-    this platform (linux64, darwin64, win64 on x86_64).  There a study whose co-simulation is "not
-    available" is a failure, not a skip."""
-    import platform
-    import zipfile
-
-    from autorotation.fmi.master import COMPONENTS
-
-    plat = {"Linux": "linux64", "Darwin": "darwin64", "Windows": "win64"}.get(platform.system())
-    if plat is None or platform.machine().lower() not in ("x86_64", "amd64"):
-        return False
-    fmus = [ROOT / "fmus" / f"{c}.fmu" for c in COMPONENTS]
-    return all(f.exists() and any(n.startswith(f"binaries/{plat}/") for n in zipfile.ZipFile(f).namelist()) for f in fmus)
-
-
-def verdicts(doc):
-    return {v["id"]: v for v in doc["results"]["report"]["verdicts"]}
-
-
-def agrees(doc, vid):
-    return verdicts(doc)[vid]["verdict"] == "agree"
+from autorotation.simulation.descent import Design, Scenario
+from autorotation.studies import analyses as ana
+from autorotation.studies import execution as exe
+from autorotation.studies import parameters as prm
+from autorotation.studies import report as rp
+from autorotation.studies.results import write_results
+from studies_helpers import NOTEBOOKS, ROOT, STUDIES, execute, papermill, render_docs, run_studies
 
 
 # --------------------------------------------------------------------------------------------
@@ -222,15 +130,6 @@ def test_committed_results_are_full_size_default_runs(name):
     assert doc["parameters"]["quick"] is False
 
 
-def test_committed_verdicts_are_the_notebooks_current_ones(verification, radius, blades, theta, ga, flare):
-    for doc in (verification, radius, blades, theta, ga, flare):
-        committed = json.loads((render_docs.RESULTS / f"{doc['study']}.json").read_text())
-        assert set(verdicts(doc)) == {v["id"] for v in committed["report"]["verdicts"]}, doc["study"]
-        for v in verdicts(doc).values():
-            assert v["verdict"] in ("agree", "disagree") and (v["verdict"] == "agree" or v["reason"])
-            assert v["kind"] in rp.RULES and v["source"] in rp.SOURCES and v["tolerance"].strip(), v["id"]
-
-
 @pytest.mark.parametrize("name", NOTEBOOKS)
 def test_committed_verdicts_state_their_rule_and_tolerance(name):
     """Every verdict of docs/results/*.json names its rule (one per kind of claim) and its tolerance,
@@ -244,298 +143,6 @@ def test_committed_verdicts_state_their_rule_and_tolerance(name):
     assert all(f"| {rp._cell(v['tolerance'])} |" in table for v in rep_["verdicts"])
     t = rp.tally(rep_["verdicts"])
     assert t["n_verdicts"] == sum(v["source"] == "paper" for v in rep_["verdicts"])
-
-
-# --------------------------------------------------------------------------------------------
-# verification (paper 2.2.2-2.2.3)
-# --------------------------------------------------------------------------------------------
-def test_verification_two_peaks_and_stall_states(verification):
-    r = verification["results"]
-    d = r["descent"]
-    assert d["two_a_v_peaks"] and d["two_a_ang_peaks"]
-    assert d["second_a_v_peak"]["t_s"] > d["first_a_v_peak"]["t_s"] + 30
-    # paper: 100 % stalled between the peaks, partially at max a_v, ~30 % (model 15 %) at the end
-    sa = r["spanwise_alpha"]
-    assert sa["between the peaks"]["stalled_fraction"] > 0.99
-    assert 0.2 < sa["at max a_v"]["stalled_fraction"] < 0.9
-    assert sa["end (touchdown)"]["stalled_fraction"] < 0.35
-    # CdR rises steeply below lambda ~0.35 (paper: partially stalled for lambda < 0.5)
-    assert r["cdr_lambda"]["lambda_at_a_v_rise"] < 0.5
-    assert r["cdr_lambda"]["cdr_max"] > r["cdr_lambda"]["cdr_final"] > 0.5
-    # fig. 7 by the sign and origin of dQ: stall (axis to D), driving (D to B, dQ > 0), driven (B to tip)
-    reg = r["regions_end"]
-    assert reg["root_cutout_fraction_of_R"] < reg["D_r_over_R"] < reg["B_r_over_R"] < 1.0
-    assert abs(reg["driven_fraction_of_R"] - 0.30) < 0.075          # the paper's ~30 % at the tip
-    assert reg["driving_torque_Nm"] > 0 > reg["driven_torque_Nm"]
-    # autorotation: driving and driven torques balance; the stalled root carries ~no torque
-    assert abs(reg["driving_torque_Nm"] + reg["driven_torque_Nm"] + reg["stall_torque_Nm"]) < 0.05 * reg["driving_torque_Nm"]
-    assert abs(reg["stall_torque_Nm"]) < 0.05 * reg["driving_torque_Nm"]
-    assert reg["stall_alpha_stalled_share"] == 1.0
-    # T follows a_v, Q follows a_ang (Q = I a_ang)
-    tq = r["thrust_torque"]
-    assert tq["corr_torque_a_ang"] > 0.999 and tq["corr_thrust_a_v"] > 0.9
-    assert abs(tq["max_thrust_t_s"] - d["second_a_v_peak"]["t_s"]) < 5
-    v = verdicts(verification)
-    assert agrees(verification, "two-peaks") and agrees(verification, "alpha-between-peaks")
-    assert agrees(verification, "fig7-driven-30") and not agrees(verification, "fig7-stall-25-decelerates")
-    # ref. [11]'s textbook values are labelled as such, not as the paper's results; alpha-end names its design
-    for vid in ("fig7-driven-30", "fig7-driving-25-70", "fig7-stall-25-decelerates"):
-        assert "ref. [11]" in v[vid]["section"] and "not a result of the paper" in v[vid]["claim"]
-    assert "R 1.9213 m" in v["alpha-end"]["claim"] and "unstated" in v["alpha-end"]["claim"]
-    assert set(v) >= {"dx-0.1", "dt-0.1", "dt-0.01-mandatory", "T-Q-second-peak", "cdr-rise-lambda-0.5", "alpha-end"}
-    assert "T-Q-follow" not in v   # an identity of the equations of motion (Q = I a_ang), not a claim to judge
-
-
-def test_verification_mesh_study_converges(verification):
-    m = verification["results"]["mesh"]
-    by_n = {x["n_sections"]: x for x in m["n_sections"]}
-    assert by_n[max(by_n)]["rel_error_vs_finest"] == 0
-    fine = [x for x in m["n_sections"] if x["n_sections"] >= 15]
-    assert all(x["rel_error_vs_finest"] < 2e-3 for x in fine)
-    assert by_n[min(by_n)]["rel_error_vs_finest"] > 0.1  # 5 sections are too coarse: stays stalled
-    tight = [x for x in m["rtol"] if x["rtol"] <= 1e-4]
-    assert all(x["rel_error_vs_tightest"] < 1e-4 for x in tight)
-    evals = [x["n_rhs_evaluations"] for x in sorted(m["rtol"], key=lambda x: x["rtol"])]
-    assert evals == sorted(evals, reverse=True)
-    assert all(x["rel_diff_vs_adaptive"] < 1e-3 for x in m["fixed_step"])
-    # the paper's "dt <= 0.01 s is mandatory with v_i": both inflow models converge at dt = 0.1 s here
-    assert m["fixed_step_momentum"] and all(x["rel_diff_vs_adaptive"] < 1e-3 for x in m["fixed_step_momentum"])
-    # what the time step changes is the sampled acceleration peaks, not the terminal speed: they converge
-    # as dt shrinks, and at dt = 0.1 s they are beyond the 1 % tolerance of the dt verdicts
-    worst = {x["dt_s"]: x["peak_rel_diff_vs_adaptive"]["worst"] for x in m["fixed_step"]}
-    assert [worst[d] for d in sorted(worst, reverse=True)] == sorted(worst.values(), reverse=True)
-    assert worst[max(worst)] > m["tolerances"]["fixed_step_peaks_rel"] > worst[min(worst)]
-    assert not agrees(verification, "dt-0.1")
-    # the coarsest mesh never transitions: no second peak is reported for it
-    coarse = by_n[min(by_n)]
-    assert coarse["n_a_v_peaks"] == 1
-    # the transition time (second a_v peak, 2 ms grid) converges from above, more slowly than the touchdown speed:
-    # dx-0.1 is judged on both, and the transition time is not converged at dx ~ 0.1 m
-    tr = [x["transition_time_s"] for x in m["n_sections"] if x["transition_time_s"] is not None]
-    assert len(tr) >= 3 and tr == sorted(tr, reverse=True)
-    o = m["transition_order"]
-    assert o["monotone"] and 0 < o["p"] < 8 and abs(o["extrapolated"] - tr[-1]) < 0.05 * tr[-1]
-    v = verdicts(verification)["dx-0.1"]
-    assert "transition" in v["claim"] and v["verdict"] == "disagree" and "transition time is not" in v["reason"]
-    assert m["tolerances"] == dict(touchdown_speed_rel=2e-3, transition_time_rel=1e-2, fixed_step_peaks_rel=1e-2)
-
-
-def test_verification_inflow_and_cosimulation(verification):
-    r = verification["results"]
-    assert r["inflow"]["touchdown_speed_rel_diff"] < 0.01
-    cs = r["cosimulation"]
-    if cosimulation_expected():   # the committed FMUs run here: "not available" is a failure
-        assert cs["available"], cs["reason"]
-    if cs["available"]:
-        assert abs(cs["touchdown_speed_diff_m_s"]) < 0.05
-        assert abs(cs["touchdown_time_diff_s"]) < 2.0
-    else:
-        assert cs["reason"]
-
-
-# --------------------------------------------------------------------------------------------
-# parametric studies
-# --------------------------------------------------------------------------------------------
-def test_radius_sweep_findings(radius):
-    f = radius["results"]["findings"]
-    assert f["R0p4_positive_first_peak"] is False          # paper: R = 0.4 m cannot decelerate
-    assert f["R0p4_speed_over_max_other"] > 2.0
-    # paper: R = 3 m worse than R = 2 m (mass); ours lands slower too, but by less than the ordering rule's 1 %
-    assert 0 < f["R3_minus_R2_m_s"] < 0.01 * 8.5 and f["R3_worse_than_R2"] is False
-    assert not agrees(radius, "R3-worse-than-R2")
-    assert f["R3_both_peaks_lower_than_R2"] is True
-    assert f["speed_decreases_with_R"] and f["second_peak_later_with_R"]
-    assert f["second_peak_decreases_with_R"] and f["max_a_ang_decreases_with_R"]
-    assert f["omega_touchdown_decreases_with_R"]
-    assert f["best_R_m"] == 2.0
-    assert agrees(radius, "R3-peaks-lower-T-higher") and agrees(radius, "curves-converge-R")
-    assert not agrees(radius, "first-peak-higher-R")   # R = 0.8 m: the first peak comes late, above R = 1 m's
-
-
-def test_blades_sweep_findings(blades):
-    r = blades["results"]
-    # model, at the GA pitch: N_b = 4 best, N_b = 5 stays fully stalled (paper: N_b = 5 best)
-    assert r["best_nb_main"] == 4
-    rows = {(x["theta_deg"], x["nb"]): x for x in r["rows"]}
-    assert rows[(-2.8123, 5)]["stays_fully_stalled"]
-    # at theta = -3 deg the stall boundary is out of the way and N_b = 5 is best, as in the paper
-    assert r["best_by_theta"]["-3"]["nb"] == 5
-    speeds = [rows[(-3.0, n)]["touchdown_speed_m_s"] for n in (2, 3, 4, 5)]
-    assert speeds == sorted(speeds, reverse=True)
-    # fig. 9: CdR grows with sigma, nearly in proportion
-    ratio = [rows[(-3.0, n)]["cdr_max_over_sigma"] for n in (2, 3, 4, 5)]
-    assert max(ratio) / min(ratio) < 1.1
-    assert r["trends_unstalled_main"]["cdr_max_increases_with_sigma"]
-    # more blades do not delay the transition at table 1's pitch (N_b 2 transitions later than N_b 3)
-    assert rows[(-2.8123, 2)]["second_peak_t_s"] > rows[(-2.8123, 3)]["second_peak_t_s"]
-    assert not agrees(blades, "transition-later-nb@-2p8123") and agrees(blades, "transition-later-nb@-3")
-    assert not agrees(blades, "nb5-best")
-
-
-def test_theta_sweep_findings(theta):
-    r = theta["results"]
-    assert theta["parameters"]["thetas_deg"] == [float(x) for x in PAPER_THETAS]
-    assert r["best_in_grid_interior"] and r["best_grid_theta_deg"] == -2.8
-    assert r["stalled_thetas_deg"] == [-2.0]                # paper: -2.8 and -2 (boundary 0.03 deg apart)
-    b = r["stall_boundary"]
-    assert b["grid_bracket_deg"] == [-2.8, -2.0]
-    assert b["hi_deg"] - b["lo_deg"] <= 0.01 + 1e-12
-    assert -2.8 < b["boundary_deg"] < -2.7
-    assert set(r["negative_a_v_period_thetas_deg"]) == {-10.0, -5.0}
-    assert r["max_omega_star_theta_deg"] == -2.8 == r["highest_unstalled_theta_deg"]
-    sp = r["spanwise"]
-    assert sp["-2"]["stalled_fraction"] > 0.99 and sp["-4"]["stalled_fraction"] < 0.2
-    assert sp["-10"]["stalled_fraction"] > sp["-4"]["stalled_fraction"]
-    rows = {x["theta_deg"]: x for x in r["rows"]}
-    assert rows[-2.0]["omega_star_end"] < 0.2 * rows[-2.8]["omega_star_end"]   # sudden drop (fig. 12)
-    # lambda plateau before the transition (paper ~0.4) for -3 and -2.9 deg
-    lp = r["lambda_plateau"]
-    assert all(0.3 < lp[k]["lambda_plateau"] < 0.45 and lp[k]["duration_s"] > 5 for k in ("-3", "-2.9"))
-    # the negative-a_v period of -10 / -5 deg comes after the second peak: an overshoot below the final speed
-    for th in (-10.0, -5.0):
-        assert rows[th]["v_min_after_second_peak_m_s"] < rows[th]["touchdown_speed_m_s"] - 1.0
-    assert r["negative_a_v_between_peaks_thetas_deg"] == []
-    # the second peak does not shrink with theta; the transition does come later
-    assert not agrees(theta, "second-peak-smaller-with-theta") and agrees(theta, "second-peak-later-with-theta")
-    c = r["study_comparison"]
-    assert c["radius"]["best"] < c["theta"]["best"]      # on the paper's grids R edges out theta ...
-    # ... by less than the stated tolerance: no study is distinguishably best, so the claim is not confirmed
-    assert abs(c["theta_margin_rel"]) <= c["trend_tolerance"] and not agrees(theta, "theta-largest-reduction")
-    # along theta a later transition means a lower speed; over all the parametric studies' designs it does not
-    assert r["delay_vs_speed"]["theta_only_monotone"] and not r["delay_vs_speed"]["all_monotone"]
-    assert not agrees(theta, "later-transition-lower-speed")
-    assert {d["design"].split()[0] for d in r["delay_vs_speed"]["designs"]} == {"theta", "R", "nb"}
-    # a pitch that lands during its transition (next to the stall boundary) is reported, never ranked:
-    # the best evaluated pitch lands in equilibrium, the transients lie just below the boundary and look "better"
-    tr = {float(k): v for k, v in r["transient_thetas"].items()}
-    assert tr and all(b["boundary_deg"] - 0.05 < th < b["boundary_deg"] for th in tr)
-    assert r["best_evaluated_theta_deg"] not in tr
-    assert min(v["touchdown_speed_m_s"] for v in tr.values()) < r["best_evaluated_touchdown_speed_m_s"]
-    # the a_ang peaks on the fine grid: the second peak from -2.9 to -2.8 deg is flat within 1 %
-    fine = r["a_ang_peaks_fine"]
-    assert r["a_ang_peaks_fine_output_dt_s"] <= 0.002
-    assert abs(fine["-2.8"][1][1] / fine["-2.9"][1][1] - 1) < 0.01 and agrees(theta, "a_ang-omega-higher-lower-theta")
-    assert {f["paper_figure"] for f in r["report"]["figures"]} >= {"fig. 10", "fig. 11", "fig. 12"}
-
-
-# --------------------------------------------------------------------------------------------
-# GA and flare
-# --------------------------------------------------------------------------------------------
-def test_ga_optimum_no_worse_than_paper_design(ga):
-    r = ga["results"]
-    g = r["ga"]
-    assert ga["parameters"]["popsize"] == 2                 # passed with -p through run_studies.py
-    assert g["n_evaluations"] == 8 * 7 and g["n_failures"] == 0   # 4 x popsize, a power of 2 (Sobol init)
-    obj = g["objective"]
-    n_points = len(obj["altitudes_m"]) * len(obj["pitch_offsets_deg"])
-    assert g["n_descents"] == g["n_evaluations"] * n_points == 56 * 6
-    best = g["best"]
-    assert best["nb"] in (2, 3, 4, 5) and 1.0 <= best["radius_m"] <= 3.0
-    # the objective is the worst case over altitudes and pitch neighbours: never below the nominal speed
-    assert best["objective_at_rtol_m_s"] >= r["optimum_descent"]["summary"]["touchdown_speed_m_s"] - 1e-9
-    assert r["vs_paper"]["ours_objective_no_worse_than_paper_design"]
-    p = r["paper_design"]
-    assert abs(p["model_touchdown_speed_m_s"] - 8.24) < 0.5
-    # table 1 lies ~0.045 deg below its stall boundary: its +0.05 deg neighbour lands stalled, ~2x faster
-    assert 0.0 < p["stall_margin_deg"] < 0.05 and p["objective_worst_speed_m_s"] > 1.5 * p["model_touchdown_speed_m_s"]
-    assert len(g["generations"]) == 6
-    bests = [x["best_f"] for x in g["generations"]]
-    assert bests == sorted(bests, reverse=True)
-    # the bound test is relative to each bound's span
-    for k, (lo, hi) in zip(("radius_m", "chord_m", "theta_deg"), (ga["parameters"][n] for n in
-                                                                  ("radius_bounds_m", "chord_bounds_m", "theta_bounds_deg"))):
-        near = min(best[k] - lo, hi - best[k]) <= 0.01 * (hi - lo)
-        assert (g["at_bound"][k] is not None) == near, k
-    # the verification re-runs: every altitude and pitch neighbour, and the targets computed from them
-    runs = r["verification"]["runs"]
-    assert len(runs) == n_points
-    v = [x["touchdown_speed_m_s"] for x in runs]
-    v0 = next(x["touchdown_speed_m_s"] for x in runs if x["dtheta_deg"] == 0.0 and x["h0_m"] == obj["altitudes_m"][0])
-    assert r["verification"]["targets"]["pitch_neighbours_rel_spread"] == pytest.approx(max(abs(x / v0 - 1) for x in v))
-    cs = r["cosimulation"]
-    if cosimulation_expected():   # the committed FMUs run here: "not available" is a failure
-        assert cs["available"], cs["reason"]
-    if cs["available"]:
-        # GA optima sit next to the stall boundary, where the transition time (and with it the
-        # touchdown speed) is hypersensitive: agreement to 10 % only is asked of the FMU path here
-        assert abs(cs["touchdown_speed_diff_m_s"]) < 0.1 * r["optimum_descent"]["summary"]["touchdown_speed_m_s"]
-    # robustness: every point at rtol, the optimum (dtheta 0) included
-    rob = {x["dtheta_deg"]: x["touchdown_speed_m_s"] for x in r["robustness"] if x["h0_m"] == obj["altitudes_m"][0]}
-    assert 0.0 in rob and abs(rob[0.0] - r["optimum_descent"]["summary"]["touchdown_speed_m_s"]) < 0.05
-    e = r["end_state"]["table 1 design (our model)"]
-    assert abs(e["knee_lambda"] - 0.33) < 0.05 and abs(e["cdr_max"] - 1.45) < 0.1
-    # table 1 lands in equilibrium in our model (the paper's lands before it settles)
-    assert not agrees(ga, "no-time-for-equilibrium") and agrees(ga, "goal-not-met-without-flare")
-    assert not agrees(ga, "ga-optimum-is-robust")
-    assert {f["name"] for f in r["report"]["figures"]} >= {"convergence", "descent", "pitch-sensitivity"}
-
-
-def test_ga_under_the_structural_mass_model(ga):
-    """The GA's second run, under Scenario(mass_model="structural"): the chord costs mass there (the
-    scan's total mass rises with the chord, while the thesis model's stays constant), a breaking blade is
-    infeasible, and the optimum is checked like the first one."""
-    s = ga["results"]["structural_ga"]
-    cs = s["chord_scan"]
-    m_struct, m_thesis = np.asarray(cs["structural"]["total_mass_kg"]), np.asarray(cs["thesis"]["total_mass_kg"])
-    assert np.all(np.diff(cs["structural"]["chord_m"]) > 0)
-    assert np.all(np.diff(m_struct) > 0)
-    np.testing.assert_allclose(m_thesis, m_thesis[0], rtol=1e-12)
-    # the narrowest chords of the scan break at the deployment peak: their best J carries the penalty
-    assert cs["structural"]["n_infeasible"][0] > 0 and cs["structural"]["best_objective_m_s"][0] > 100
-    assert all(n == 0 for n in cs["thesis"]["n_infeasible"])
-    best = s["best"]
-    lo, hi = ga["parameters"]["structural_chord_bounds_m"]
-    assert lo <= best["chord_m"] <= hi
-    runs = s["verification"]
-    assert len(runs) == len(ga["results"]["ga"]["objective"]["altitudes_m"]) * len(
-        ga["results"]["ga"]["objective"]["pitch_offsets_deg"])
-    v = [r_["touchdown_speed_m_s"] for r_ in runs]
-    assert best["objective_at_rtol_m_s"] >= max(v) - 1e-3 or not all(r_["structurally_feasible"] for r_ in runs)
-
-
-def test_flare_lowers_touchdown_speed(flare):
-    r = flare["results"]
-    p = r["paper_flare"]
-    assert p["flare_touchdown_speed_m_s"] < p["no_flare_touchdown_speed_m_s"]
-    assert p["reduction_vs_no_flare_percent"] > 10
-    sw = r["sweep"]
-    v = np.array(sw["touchdown_speed_m_s"], dtype=float)
-    assert v.shape == (len(sw["heights_m"]), len(sw["thetas_deg"]))
-    assert sw["best"]["touchdown_speed_m_s"] <= p["flare_touchdown_speed_m_s"]
-    # a steeper flare pitch decelerates harder at the switch
-    g = np.array(sw["peak_g"], dtype=float)
-    assert np.all(np.diff(g[:, :3], axis=1) > 0)
-    # climb-and-drop cells (v < 0 after the flare start): the steep pitches, flagged and never the "best"
-    climb = np.array(sw["climb_and_drop"], dtype=bool)
-    steep = np.array(sw["thetas_deg"]) >= 4.0
-    assert climb.any() and np.array_equal(climb, np.broadcast_to(steep, climb.shape))
-    assert all(c["climb_m"] > 0 for c in sw["climb_and_drop_cells"])
-    b = sw["best"]
-    assert not climb[sw["heights_m"].index(b["height_m"]), sw["thetas_deg"].index(b["theta_deg"])]
-    assert sw["best_including_climb_and_drop"]["touchdown_speed_m_s"] <= b["touchdown_speed_m_s"]
-    # the paper's 3.89 m/s is the thesis script's vortex-ring bug: emulated, the same flare lands near it
-    assert abs(p["thesis_vrs_bug"]["touchdown_speed_m_s"] - 3.89) < 0.5
-    assert p["flare_touchdown_speed_m_s"] > p["thesis_vrs_bug"]["touchdown_speed_m_s"] + 2.0
-    assert not p["meets_goal"] and not agrees(flare, "flare-meets-goal")
-    vr = p["vortex_ring_entry"]
-    assert vr and 0 <= vr["t_s"] - p["flare_start_time_s"] < 1.0 and vr["v_m_s"] < 2 * vr["v_h_m_s"] + 0.05
-    o = r["optimal_flare"]
-    # the optimal flare needs autorotation.control (casadi, a hard dependency): it must be available and
-    # solve; a flare that fails is a failure here, not a skipped check
-    assert o["available"] and o.get("success"), o
-    if o["available"] and o.get("success"):
-        assert 0.3 < o["vortex_ring_entry"]["t_s"] - p["flare_start_time_s"] < 2.0   # the a_v kink of the optimal flare
-        assert o["replay_touchdown_speed_m_s"] < p["flare_touchdown_speed_m_s"]
-        assert o["replay_peak_g"] <= o["max_g"] * 1.05
-
-
-def test_optimal_flare_beats_the_step_flare(optimal_flare):
-    r = optimal_flare["results"]
-    t = r["table"]
-    assert t["optimal_flare_replay"]["touchdown_speed_m_s"] < t["step_flare"]["touchdown_speed_m_s"] - 2.0
-    assert t["optimal_flare_replay"]["peak_g"] <= optimal_flare["parameters"]["max_g"] * 1.05
-    nums = {n["quantity"]: n for n in r["report"]["numbers"]}
-    assert nums["touchdown speed, step flare"]["paper"] == 3.89
 
 
 # --------------------------------------------------------------------------------------------
@@ -560,18 +167,6 @@ def test_bad_parameters_fail_at_validation(tmp_path, name, params, message):
     assert not (tmp_path / f"{name}_results.json").exists()
     # item 9: the notebook's traceback is the one line of the message, not the call stack
     assert [ln for ln in err.traceback if ln.strip()] == [f"ParameterError: {err.evalue}"], err.traceback
-
-
-def test_quick_run_cells_carry_no_progress_bars(radius):
-    """item 9: a papermill kernel's stderr is the cell output: the sweeps' tqdm bars stay out of it
-    (they show where stderr is a terminal), and the results JSON is beside the executed notebook."""
-    import nbformat
-
-    out = Path(radius["run_dir"])
-    nb = nbformat.read(str(out / "radius_sweep.ipynb"), as_version=4)
-    stderr = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.outputs
-                     if o.get("name") == "stderr")
-    assert "it/s" not in stderr and "\r" not in stderr and "%|" not in stderr, stderr[:500]
 
 
 # --------------------------------------------------------------------------------------------
@@ -671,58 +266,8 @@ def test_sweep_runner_processes_and_errors():
 
 
 # --------------------------------------------------------------------------------------------
-# inflow_validation (issue 10): TN-2474 comparison and the consequences of the new inflow models
-# (a separate block: the notebook's fixture, hygiene and findings)
-# --------------------------------------------------------------------------------------------
-inflow_validation = _fixture("inflow_validation")
-
-
-def test_inflow_validation_findings(inflow_validation):
-    r = inflow_validation["results"]
-    tn = r["tn2474"]
-    assert r["tn2474_polar"] == "naca0015" and r["tn2474"] == r["tn2474_by_polar"]["naca0015"]
-    mom, jon, floor = tn["momentum"], tn["johnson"], tn["measured lambda_1 imposed"]
-    assert [row["n"] for row in mom] == [44, 14, 6]
-    # VRS/hover: Johnson's model cuts the gap to the measured pitch; 1.7-2.0: it is worse in
-    # lambda_1 than Leishman's polynomial; windmill brake: both far from the data (docs/inflow.md)
-    assert jon[0]["theta_mae_deg"] < 1.0 < mom[0]["theta_mae_deg"]
-    assert mom[1]["lambda1_mae"] < 0.2 < 0.5 < jon[1]["lambda1_mae"]
-    assert min(mom[2]["lambda1_mae"], jon[2]["lambda1_mae"]) > 0.45
-    # the floor (measured lambda_1 imposed): lower with the test rotor's NACA 0015 than the 0012
-    floor_12 = r["tn2474_by_polar"]["naca0012"]["measured lambda_1 imposed"]
-    assert all(0.3 < row["theta_mae_deg"] < 0.8 for row in floor)
-    assert all(a["theta_mae_deg"] < b["theta_mae_deg"] - 0.2 for a, b in zip(floor, floor_12))
-    # the 3 g step-flare spike: with the paper inflow (v_i fixed by the weight) and with the
-    # dynamic inflow (v_i lagging), not with a quasi-steady thrust-consistent inflow
-    steps = r["step_flare"]
-    assert steps["paper"]["max_g"] > 2.5 and steps["johnson+tip+ground+dynamic"]["max_g"] > 2.5
-    assert steps["johnson+tip+ground"]["max_g"] < 1.0
-    # the GA design's touchdown speed moves by < 1 m/s (it descends in the windmill brake state,
-    # where the new model is momentum theory too)
-    d = r["descent"]
-    assert abs(d["johnson+tip+ground"]["touchdown_speed_m_s"] - d["paper"]["touchdown_speed_m_s"]) < 1.0
-
-
-# --------------------------------------------------------------------------------------------
 # figures: rep.figure in the notebooks -> docs/figures and docs/studies.md (render_studies_docs.py)
 # --------------------------------------------------------------------------------------------
-def figure_names(doc):
-    """Names of the figures of a results JSON (a notebook's, or a committed docs/results one)."""
-    return {f["name"] for f in render_docs.recorded_figures(doc["results"] if "results" in doc else doc)}
-
-
-def _unavailable_figures(doc):
-    """Figures a quick run cannot draw here because an optional component is unavailable."""
-    r = doc["results"]
-    if doc["study"] == "verification" and not (r.get("cosimulation") or {}).get("available"):
-        assert not cosimulation_expected(), "the co-simulation must run here (committed FMUs for this platform)"
-        return {"cosim"}
-    if doc["study"] == "flare" and not ((r.get("optimal_flare") or {}).get("available")
-                                        and r["optimal_flare"].get("success")):
-        return {"optimal"}
-    return set()
-
-
 def test_committed_figures_are_in_docs_figures_and_linked():
     docs = render_docs.load()
     assert render_docs.figure_problems() == []   # every recorded PNG present (notebooks and build tools), none unrecorded
@@ -736,18 +281,6 @@ def test_committed_figures_are_in_docs_figures_and_linked():
             assert size < 150_000, (f["file"], size)   # ~100 dpi, palette PNG: a few tens of kB
             total += size
     assert total < 4_000_000
-
-
-def test_quick_runs_record_the_committed_figures(verification, radius, blades, theta, ga, flare, optimal_flare,
-                                                 inflow_validation):
-    """A figure added to (or dropped from) a notebook without re-rendering the docs fails here."""
-    for doc in (verification, radius, blades, theta, ga, flare, optimal_flare, inflow_validation):
-        committed = json.loads((render_docs.RESULTS / f"{doc['study']}.json").read_text())
-        skip = _unavailable_figures(doc)
-        assert figure_names(doc) == figure_names(committed) - skip, doc["study"]
-        out = Path(doc["run_dir"]) / "figures"
-        for f in render_docs.recorded_figures(doc["results"]):
-            assert (out / f["file"]).stat().st_size > 1000, f["file"]   # written by rep.figure
 
 
 def test_render_copies_recorded_figures_and_removes_stale_ones(tmp_path, monkeypatch):
@@ -783,24 +316,3 @@ def test_observed_order_of_convergence():
     assert r["n"] == [15, 40, 160] and abs(r["p"] - 1.5) < 1e-9 and abs(r["extrapolated"] - 100) < 1e-9
     assert observed_order([10, 20, 40], [3.0, 1.0, 2.0])["monotone"] is False   # oscillating: no order
     assert observed_order([10, 20], [3.0, 1.0]) is None
-
-
-def test_stability_study_findings(stability):
-    """studies/stability.ipynb (quick): table 1 as designed diverges (the drift / pendulum mode,
-    doubling in ~3 s); the ballast at the base found by bisection is a boundary where the
-    simulated nonlinear response neither grows nor decays (tilt within 1 % after 20 s) while the
-    stable case decays and the design as built grows; the one-build map agrees with a
-    stability_analysis and costs a fraction of it per point."""
-    res = stability["results"]
-    t1 = res["designs"][next(iter(res["designs"]))]
-    assert t1["stable"] is False and t1["least_damped"]["name"].startswith("drift / pendulum")
-    assert t1["least_damped"]["eigenvalue"][0] > 0.1
-    assert 30.0 < t1["boundary_ballast_kg"] < 100.0 and t1["stable_ballast_kg"]
-    r = res["responses"]
-    tilt = lambda k: np.asarray(r[k]["tilt_deg"])
-    assert tilt("table 1 as designed")[-1] > 3.0 * tilt("table 1 as designed")[0]
-    assert abs(tilt("on the ballast boundary")[-1] / tilt("on the ballast boundary")[0] - 1.0) < 0.01
-    assert tilt("stable case")[-1] < 0.95 * tilt("stable case")[0] and r["stable case"]["stable"]
-    assert res["timing"]["map_s_per_point"] < 0.5 * res["timing"]["stability_analysis_s"]
-    flat = np.asarray(res["maps"]["inertia_ratio"]["max_real"])
-    assert np.ptp(flat) < 1e-9 * np.max(np.abs(flat))

@@ -351,18 +351,7 @@ def test_cli_bad_option_is_a_one_line_error(capsys):
     assert "--rate-limit-deg-s must be > 0" in capsys.readouterr().err  # the flag as typed
 
 
-def test_notebook_quick(tmp_path):
-    pm = pytest.importorskip("papermill")
-    out_json = tmp_path / "optimal_flare.json"
-    pm.execute_notebook(str(ROOT / "studies" / "optimal_flare.ipynb"), str(tmp_path / "out.ipynb"),
-                        parameters=dict(quick=True, results_json=str(out_json)),
-                        kernel_name="python3", progress_bar=False, cwd=str(tmp_path))
-    r = json.loads(out_json.read_text())["results"]
-    t = r["table"]
-    assert t["optimal_flare"]["touchdown_speed_m_s"] < t["step_flare"]["touchdown_speed_m_s"] \
-        < t["no_flare"]["touchdown_speed_m_s"]
-    assert t["optimal_flare_replay"]["touchdown_speed_m_s"] < t["step_flare"]["touchdown_speed_m_s"]
-    assert len(r["sensitivity_g"]["max_g"]) >= 2 and len(r["sensitivity_rate"]["rate_limit_deg_s"]) >= 2
+# the notebook's quick run (studies/optimal_flare.ipynb): tests/test_studies_flare.py
 
 
 def test_notebook_rejects_bad_parameters(tmp_path):

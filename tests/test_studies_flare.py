@@ -48,8 +48,12 @@ def test_flare_lowers_touchdown_speed(flare):
 
 
 def test_optimal_flare_beats_the_step_flare(optimal_flare):
+    """(Once also tests/test_flare.py's own quick run of the same notebook, with the same defaults.)"""
     r = optimal_flare["results"]
     t = r["table"]
+    assert t["optimal_flare"]["touchdown_speed_m_s"] < t["step_flare"]["touchdown_speed_m_s"] \
+        < t["no_flare"]["touchdown_speed_m_s"]
+    assert len(r["sensitivity_g"]["max_g"]) >= 2 and len(r["sensitivity_rate"]["rate_limit_deg_s"]) >= 2
     assert t["optimal_flare_replay"]["touchdown_speed_m_s"] < t["step_flare"]["touchdown_speed_m_s"] - 2.0
     assert t["optimal_flare_replay"]["peak_g"] <= optimal_flare["parameters"]["max_g"] * 1.05
     nums = {n["quantity"]: n for n in r["report"]["numbers"]}

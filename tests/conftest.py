@@ -161,6 +161,29 @@ def native():
 
 
 
+# --- the order the two xdist workers take the files in (pyproject addopts: --dist loadfile
+# --no-loadscope-reorder) ----------------------------------------------------------------------------
+# A worker takes the next file when it is nearly through its own, so the longest files go first and
+# the short ones fill the end (longest first, the classic list-scheduling rule); xdist's own order
+# (most tests first) started test_flare.py, the longest file, in the middle of the run.  Ranked by
+# the per-file sums of a --durations=0 run of the whole suite (2026-12-25, 2 workers); the files not
+# named follow in collection order.  The order changes no result: each file still runs whole, in
+# its own order, on one worker.
+LONG_FILES_FIRST = (
+    "test_flare.py", "test_external_tools.py", "test_fast_path.py", "test_turbulence.py", "test_robust.py",
+    "test_master.py", "test_six_dof_descent.py", "test_inflow_johnson.py", "test_six_dof.py", "test_fmus.py",
+    "test_studies_stability.py", "test_studies_inflow.py", "test_studies_flare.py", "test_studies_sweeps.py",
+    "test_footprint.py", "test_trade.py", "test_stability_flap.py", "test_closed_loop.py",
+    "test_stability_map.py", "test_six_dof_compiled.py", "test_cosim_wind.py", "test_studies_verification.py",
+    "test_studies_ga.py", "test_studies.py",
+)
+
+
+def pytest_collection_modifyitems(items):
+    rank = {name: i for i, name in enumerate(LONG_FILES_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))   # stable: a file keeps its order
+
+
 # --- cached references (tests/reference_cache.py) -------------------------------------------------
 def pytest_addoption(parser):
     parser.addoption("--regenerate-references", action="store_true", default=False,

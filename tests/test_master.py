@@ -171,12 +171,15 @@ def test_huge_first_step_is_rejected_and_rolled_back(adaptive):
 
 
 def test_tiny_tolerance_rejects_steps():
+    """At rtol 1e-8 the first 1 s step and the steps onto the deployment (t = 3.09 s) are rejected:
+    6 rejections by t = 3.1 s, none more to t = 8 s, which the run went to once at ~100x the cost
+    (the spin-up in steps this tolerance keeps tiny)."""
     m = CoSimulation(GA, NO_FLARE)
     try:
         m.setup(internal_step=4.0)
         m.configure(StepControl(rtol=1e-8, h_init=1.0))
-        m.advance_to(8.0)
-        assert m.n_rejected >= 3 and m.t == 8.0
+        m.advance_to(3.2)
+        assert m.n_rejected >= 3 and m.t == 3.2
     finally:
         m.close()
 

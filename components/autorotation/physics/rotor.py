@@ -407,12 +407,10 @@ class Rotor:
         vh_w = inflow.hover_induced_velocity(np.broadcast_to(weight_N, shape).ravel(), rf, area)
         kg = None if k_ground is None else flat(k_ground)
         def curve(V, T, idx, v_i):
-            return self.inflow_curve(V, T, rf[idx], None, area_of(v_i, idx),
-                                     None if kg is None else kg[idx])
+            return self.inflow_curve(V, T, rf[idx], None, area_of(v_i, idx), None if kg is None else kg[idx])
 
         needs_curve = self.inflow_model in inflow.SIGNED_CURVE_MODELS or kg is not None or tip is not None
-        vi = inflow.solve_momentum_inflow(Vf, thrust_of_vi, rf, area, vh_w,
-                                          curve=curve if needs_curve else None)
+        vi = inflow.solve_momentum_inflow(Vf, thrust_of_vi, rf, area, vh_w, curve=curve if needs_curve else None)
         return vi.reshape(shape)
 
     def inflow_curve(self, V_c, thrust_N, rho, weight_N, area_m2, k_ground=None):

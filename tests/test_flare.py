@@ -553,8 +553,14 @@ def test_cli_wind_ends_in_time_and_says_what_it_did():
     assert d["success"] == (d["replay_touchdown_speed_m_s"] <= 1.0)
 
 
-def test_cli_wind_without_the_replay_is_a_one_line_error():
-    proc = _cli_subprocess(["--wind", "8", "--no-replay"], timeout=60)
-    assert proc.returncode == 2 and proc.stdout == ""
-    lines = proc.stderr.strip().splitlines()
+def test_cli_wind_without_the_replay_is_a_one_line_error(capsys):
+    """Refused before anything is solved: in-process (the subprocess it once ran in cost a fresh
+    interpreter's imports, ~12 s under load, for an argument check)."""
+    from autorotation.cli import main
+
+    with pytest.raises(SystemExit) as e:
+        main(["optimal-flare", "--wind", "8", "--no-replay"])
+    cap = capsys.readouterr()
+    assert e.value.code == 2 and cap.out == ""
+    lines = cap.err.strip().splitlines()
     assert len(lines) == 1 and "--no-replay" in lines[0] and "axial" in lines[0]

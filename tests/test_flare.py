@@ -4,6 +4,7 @@ import contextlib
 import io
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -328,6 +329,21 @@ def test_cli_impossible_limit_exits_1_with_a_report():
     assert d["success"] is False and "peak deceleration" in d["message"]
 
 
+@pytest.mark.filterwarnings("ignore::autorotation.simulation.flags.StalledDescentWarning")
+def test_a_release_too_low_for_the_flare_names_the_least_h0():
+    """From 60 m the GA design deploys at 13.3 m (46.7 m of free fall in 3.09 s), below the 20 m
+    flare height; the error's least h0_m (flare height + that drop, ~66.7 m) is where the flare
+    becomes possible: 0.5 m above it the flare starts at 20 m."""
+    from autorotation.control.references import no_flare_descent
+
+    with pytest.raises(ValueError, match=r"h0_m 60 m: the rotor deploys at 13\.\d m, below flare_height_m 20 m") as e:
+        no_flare_descent(Design(), Scenario(h0_m=60.0), 20.0)
+    h_min = float(re.search(r"h0_m must exceed ~([\d.]+) m", str(e.value)).group(1))
+    assert 60.0 < h_min < 70.0
+    _, start = no_flare_descent(Design(), Scenario(h0_m=h_min + 0.5), 20.0)
+    assert start["h"] == pytest.approx(20.0, abs=1e-6)
+
+
 def test_cli_bad_option_is_a_one_line_error(capsys):
     with pytest.raises(SystemExit) as e:
         _cli(["optimal-flare", "--rate-limit-deg-s", "-3"])
@@ -335,18 +351,7 @@ def test_cli_bad_option_is_a_one_line_error(capsys):
     assert "--rate-limit-deg-s must be > 0" in capsys.readouterr().err  # the flag as typed
 
 
-def test_notebook_quick(tmp_path):
-    pm = pytest.importorskip("papermill")
-    out_json = tmp_path / "optimal_flare.json"
-    pm.execute_notebook(str(ROOT / "studies" / "optimal_flare.ipynb"), str(tmp_path / "out.ipynb"),
-                        parameters=dict(quick=True, results_json=str(out_json)),
-                        kernel_name="python3", progress_bar=False, cwd=str(tmp_path))
-    r = json.loads(out_json.read_text())["results"]
-    t = r["table"]
-    assert t["optimal_flare"]["touchdown_speed_m_s"] < t["step_flare"]["touchdown_speed_m_s"] \
-        < t["no_flare"]["touchdown_speed_m_s"]
-    assert t["optimal_flare_replay"]["touchdown_speed_m_s"] < t["step_flare"]["touchdown_speed_m_s"]
-    assert len(r["sensitivity_g"]["max_g"]) >= 2 and len(r["sensitivity_rate"]["rate_limit_deg_s"]) >= 2
+# the notebook's quick run (studies/optimal_flare.ipynb): tests/test_studies_flare.py
 
 
 def test_notebook_rejects_bad_parameters(tmp_path):
@@ -548,8 +553,14 @@ def test_cli_wind_ends_in_time_and_says_what_it_did():
     assert d["success"] == (d["replay_touchdown_speed_m_s"] <= 1.0)
 
 
-def test_cli_wind_without_the_replay_is_a_one_line_error():
-    proc = _cli_subprocess(["--wind", "8", "--no-replay"], timeout=60)
-    assert proc.returncode == 2 and proc.stdout == ""
-    lines = proc.stderr.strip().splitlines()
+def test_cli_wind_without_the_replay_is_a_one_line_error(capsys):
+    """Refused before anything is solved: in-process (the subprocess it once ran in cost a fresh
+    interpreter's imports, ~12 s under load, for an argument check)."""
+    from autorotation.cli import main
+
+    with pytest.raises(SystemExit) as e:
+        main(["optimal-flare", "--wind", "8", "--no-replay"])
+    cap = capsys.readouterr()
+    assert e.value.code == 2 and cap.out == ""
+    lines = cap.err.strip().splitlines()
     assert len(lines) == 1 and "--no-replay" in lines[0] and "axial" in lines[0]

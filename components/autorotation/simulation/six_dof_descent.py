@@ -50,7 +50,7 @@ from .descent import output_times
 from .gust_response import response_fields
 from .scenario import Design, Scenario
 from .six_dof import SixDofModel, with_flap_states
-from .six_dof_phases import deployment, euler_deg, finish, tilt_deg   # noqa: F401 (euler_deg as before)
+from .six_dof_phases import deployment, finish, tilt_deg
 
 TILT_LIMIT_DEG = 15.0
 SPIN_UP_INFLOW_RATIO = 0.2
@@ -90,12 +90,12 @@ def _models(design, scenario, max_tilt_deg, hub, flap, backend, model_kw):
     """The checked options: (validated scenario, the 6-DOF model, the flare's or None, the engine)."""
     if not (np.isfinite(max_tilt_deg) and 0.0 < max_tilt_deg < 90.0):
         raise ValueError(f"max_tilt_deg must lie in (0, 90) deg, got {max_tilt_deg!r}")
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     sc = scenario.validate()
     m_auto = SixDofModel(design, sc, hub=hub, flap=flap, **model_kw)   # checks the inflow options it supports
     m_flare = None if sc.flare_height_m is None else SixDofModel(
         replace(design, theta_rad=sc.flare_theta_rad), sc, hub=hub, flap=flap, **model_kw)
-    if backend not in BACKENDS:
-        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if backend == "native" and m_auto.disturbances:
         raise ValueError("the compiled 6-DOF descent takes no gusts or turbulence yet: use backend='numpy'")
     if backend == "auto" and m_auto.disturbances:

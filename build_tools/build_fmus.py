@@ -83,6 +83,8 @@ DESCENT = "descent"  # descent.fmu: the compiled descent (ar_descent*.c) in C, n
 MODEL_SOURCES = {DESCENT: ("ar_descent.c", "ar_descent_model.c", "ar_integrators.c", "ar_table.c", "ar_kept.c",
                            "ar_descent_internal.h", "ar_rk45.h", "ar_rosenbrock.h")}
 MODEL_DEFINES = {DESCENT: ["-DAR_NO_THREADS"]}
+# FMI-layer files of one model beyond fmu_<name>.c (fmi/c/, split by concern: each under ~500 lines)
+FMI_MODEL_SOURCES = {"rotor": ("fmu_rotor_flap.c", "fmu_rotor_flap.h")}
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-fvisibility=hidden", "-Wall"]
 # the oldest macOS the darwin binaries load on (LC_VERSION_MIN_MACOSX / LC_BUILD_VERSION minos; zig's
 # default would be its own host SDK's, 15.0): 11.0 is the first macOS on arm64; 10.13 on x86_64, the
@@ -257,13 +259,16 @@ def model_header(component: str, token: str) -> str:
             raise BuildError(f"{component}: value references must be unique and lie in [0, {FMU_MAX_VARS}) "
                              f"({v.name}: {v.vr})")
         lines.append(f"#define VR_{v.name} {v.vr}")
-    lines += ["", f"#define FMU_N_VARS {len(vars_)}", "static const FmuVar fmu_vars[FMU_N_VARS] = {"]
+    # the table and the token once per FMU: a model's second file (FMI_MODEL_SOURCES) defines
+    # FMU_MODEL_VRS_ONLY and sees the value references and constants only
+    lines += ["", f"#define FMU_N_VARS {len(vars_)}", "#ifndef FMU_MODEL_VRS_ONLY",
+              "static const FmuVar fmu_vars[FMU_N_VARS] = {"]
     for v in vars_:
         value = v.start if v.start is not None else v.value0
         num = "0.0" if v.type == "String" else repr(float(value))
         s = f'"{v.start}"' if v.type == "String" else "NULL"
         lines.append(f'    {{{v.vr}, "{v.name}", {types[v.type]}, {causes[v.causality]}, {num}, {s}}},')
-    lines += ["};", f'const char *const fmu_token = "{token}";']
+    lines += ["};", f'const char *const fmu_token = "{token}";', "#endif"]
     from autorotation.fmi.native_spec import header_constants
 
     consts = header_constants(component)
@@ -334,7 +339,7 @@ def stage_fmu(component: str, fmi_version: int, kernel: Path, work: Path) -> tup
     src = work / "sources"
     src.mkdir(parents=True)
     kernel_names = list(KERNEL_SOURCES) + list(MODEL_SOURCES.get(component, ()))
-    names = kernel_names + list(CORE_SOURCES) + [f"fmu_{component}.c", api]
+    names = kernel_names + list(CORE_SOURCES) + [f"fmu_{component}.c", *FMI_MODEL_SOURCES.get(component, ()), api]
     for name in kernel_names:
         shutil.copyfile(kernel / name, src / name)
     for name in names[len(kernel_names):]:
@@ -373,7 +378,8 @@ def build_component(component: str, fmi_version: int, kernel: Path, common: dict
     from autorotation.fmi.native_spec import MODEL_IDENTIFIERS
 
     mid = MODEL_IDENTIFIERS[component]
-    model = [f"fmu_{component}.c"] + [n for n in MODEL_SOURCES.get(component, ()) if n.endswith(".c")]
+    model = [f"fmu_{component}.c"] + [n for n in FMI_MODEL_SOURCES.get(component, ()) + MODEL_SOURCES.get(component, ())
+                                      if n.endswith(".c")]
     with tempfile.TemporaryDirectory(prefix=f"fmu_{component}{fmi_version}_") as tmp:
         tmp = Path(tmp)
         entries, src, _ = stage_fmu(component, fmi_version, kernel, tmp)

@@ -37,6 +37,7 @@
 #include "fmu_model.h"
 #include "ar_oblique.h"
 #include "ar_generated.h"
+#include "fmu_rotor_flap.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -45,31 +46,6 @@
 #define V(name) (fi->d.v[VR_##name])
 
 static const char *const GRADIENTS[] = {"none", "drees"}; /* inflow_gradient, AR_GRADIENT_* order */
-
-/* the hub's flapping parameters within HubFlap's domain (physics/flapping.py) */
-static int flap_parameters(FmuInstance *fi, char *err, size_t n_err) {
-    double e = V(hinge_offset), K = V(flap_spring), bp = V(precone), d3 = V(delta3);
-    if (!(isfinite(e) && e >= 0. && e < FMU_HINGE_OFFSET_MAX_FRACTION * V(radius))) {
-        snprintf(err, n_err, "parameter hinge_offset must lie in [0, %g R) = [0, %g) m, got %g",
-                 FMU_HINGE_OFFSET_MAX_FRACTION, FMU_HINGE_OFFSET_MAX_FRACTION * V(radius), e);
-        return AR_EINPUT;
-    }
-    if (!(isfinite(K) && K >= 0.)) {
-        snprintf(err, n_err, "parameter flap_spring must be finite and >= 0 N.m/rad, got %g", K);
-        return AR_EINPUT;
-    }
-    if (!(isfinite(bp) && fabs(bp) <= FMU_PRECONE_LIMIT_RAD)) {
-        snprintf(err, n_err, "parameter precone must lie in [-%g, %g] rad, got %g", FMU_PRECONE_LIMIT_RAD,
-                 FMU_PRECONE_LIMIT_RAD, bp);
-        return AR_EINPUT;
-    }
-    if (!(isfinite(d3) && fabs(d3) <= FMU_DELTA3_LIMIT_RAD)) {
-        snprintf(err, n_err, "parameter delta3 must lie in [-%g, %g] rad, got %g", FMU_DELTA3_LIMIT_RAD,
-                 FMU_DELTA3_LIMIT_RAD, d3);
-        return AR_EINPUT;
-    }
-    return AR_OK;
-}
 
 static int parameters(FmuInstance *fi, char *err, size_t n_err) {
     char msg[400];
@@ -163,7 +139,7 @@ static int parameters(FmuInstance *fi, char *err, size_t n_err) {
             return AR_EINPUT;
         }
     }
-    if (flap_parameters(fi, err, n_err) != AR_OK) return AR_EINPUT;
+    if (fmu_rotor_flap_parameters(fi, err, n_err) != AR_OK) return AR_EINPUT;
     fi->model_index = model;
     if (!isfinite(V(omega0))) { snprintf(err, n_err, "parameter omega0 must be finite, got %g", V(omega0)); return AR_EINPUT; }
     if (!isfinite(V(t_deploy))) { snprintf(err, n_err, "parameter t_deploy must be finite, got %g", V(t_deploy)); return AR_EINPUT; }
@@ -280,64 +256,6 @@ static int loads(FmuInstance *fi, char *err, size_t n_err) {
 static int dynamic_rates(FmuInstance *fi, double omega, double v_i, double *domega, double *dvi,
                          char *err, size_t n_err);
 
-/* the flap outputs (generated ar_flap_blade_<mass model>, ar_flap) at the current state and inputs:
- * the FMU's sections as AR_MAX_SECTIONS mid-points, the unused of width 0; 0 stowed, parked or at
- * omega <= 0 */
-static int flap_outputs(FmuInstance *fi, char *err, size_t n_err) {
-    static const char *const MASS_MODELS[] = {"thesis", "structural"};
-    const char *mm = MASS_MODELS[0];
-    double x[AR_MAX_SECTIONS], dx[AR_MAX_SECTIONS], air[3], att[3], rates[3], hub[4], I_b, S_b, res[6], e;
-    double v_i = V(v_i), omega = V(omega), theta = V(theta), rho = air_density(fi), nb = fi->rotor.nb, m_rot;
-    double radius = fi->rotor.radius, r_root = fi->rotor.root_cutout, chord = fi->rotor.chord;
-    double lift_slope = fi->airfoil_loaded == 1 ? FMU_LIFT_SLOPE_1 : FMU_LIFT_SLOPE_0;
-    const double *in[19];
-    double *out[2];
-    int j, n = fi->rotor.n_sections, k;
-    V(beta_0) = V(beta_1c) = V(beta_1s) = V(flap_hub_moment_x) = V(flap_hub_moment_y) = V(tpp_tilt) = 0.;
-    if (!(V(rotor_deployed) != 0 || V(deployed) != 0) || V(landed) != 0 || !(omega > 0.)) return AR_OK;
-    if (!(isfinite(V(p)) && isfinite(V(q)) && isfinite(V(r)) && isfinite(V(phi)) && isfinite(V(theta_b)) &&
-          isfinite(V(psi_b)))) {
-        snprintf(err, n_err, "inputs p, q, r, phi, theta_b, psi_b must be finite, got (%g, %g, %g) rad/s, "
-                 "(%g, %g, %g) rad", V(p), V(q), V(r), V(phi), V(theta_b), V(psi_b));
-        return AR_EINPUT;
-    }
-    fmu_twin_choice(fi, VR_mass_model_index, "mass_model_index", VR_mass_model, "mass_model", MASS_MODELS, 2, &mm,
-                    err, n_err); /* checked in parameters() */
-    e = V(hinge_offset);
-    m_rot = fi->rotor.m_rot;
-    in[0] = &m_rot; in[1] = &nb; in[2] = &radius; in[3] = &r_root; in[4] = &e;
-    out[0] = &I_b; out[1] = &S_b;
-    if (ar_call_generated(strcmp(mm, "structural") == 0 ? ar_flap_blade_structural : ar_flap_blade_thesis,
-                          &fi->work, in, 5, out, 2) != 0) {
-        snprintf(err, n_err, "the blade's flap inertia could not be evaluated");
-        return AR_ENUMERIC;
-    }
-    for (j = 0; j < AR_MAX_SECTIONS; ++j) { /* RotorGeometry.x_m, dx_m; padding of width 0 */
-        x[j] = j < n ? r_root + (j + 0.5) * fi->rotor.dx : 0.;
-        dx[j] = j < n ? fi->rotor.dx : 0.;
-    }
-    air[0] = V(V_h_x); air[1] = V(V_h_y); air[2] = V(V_c); /* V_c > 0 down: the air goes up the shaft */
-    att[0] = V(phi); att[1] = V(theta_b); att[2] = V(psi_b);
-    rates[0] = V(p); rates[1] = V(q); rates[2] = V(r);
-    hub[0] = e; hub[1] = V(flap_spring); hub[2] = V(precone); hub[3] = tan(V(delta3));
-    in[0] = air; in[1] = att; in[2] = rates; in[3] = &v_i; in[4] = &omega; in[5] = &theta; in[6] = &rho;
-    in[7] = &lift_slope; in[8] = &chord; in[9] = &nb; in[10] = x; in[11] = dx; in[12] = hub; in[13] = &I_b;
-    in[14] = &S_b;
-    out[0] = res;
-    if (ar_call_generated(ar_flap, &fi->work, in, 15, out, 1) != 0) {
-        snprintf(err, n_err, "the flapping could not be evaluated at omega = %g rad/s", omega);
-        return AR_ENUMERIC;
-    }
-    for (k = 0; k < 6; ++k)
-        if (!isfinite(res[k])) {
-            snprintf(err, n_err, "the quasi-steady flapping has no finite solution at omega = %g rad/s", omega);
-            return AR_ENUMERIC;
-        }
-    V(beta_0) = res[0]; V(beta_1c) = res[1]; V(beta_1s) = res[2];
-    V(flap_hub_moment_x) = res[3]; V(flap_hub_moment_y) = res[4]; V(tpp_tilt) = res[5];
-    return AR_OK;
-}
-
 /* the thrust at the state (omega, v_i), descent speed V_c and density rho, the other inputs as they are
  * (the model the outputs use) */
 static int thrust_at(FmuInstance *fi, double omega, double v_i, double V_c, double rho, double *thrust) {
@@ -367,7 +285,7 @@ static int outputs(FmuInstance *fi, char *err, size_t n_err) {
     double dv = 0., rho, t_state, t_V, t_rho = 0.;
     int status = loads(fi, err, n_err);
     if (status != AR_OK) return status;
-    if ((status = flap_outputs(fi, err, n_err)) != AR_OK) return status;
+    if ((status = fmu_rotor_flap_outputs(fi, air_density(fi), err, n_err)) != AR_OK) return status;
     V(output_time) = fi->d.time;
     V(thrust_V_c) = V(V_c);
     V(thrust_h) = V(h);

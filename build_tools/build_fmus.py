@@ -84,7 +84,7 @@ MODEL_SOURCES = {DESCENT: ("ar_descent.c", "ar_descent_model.c", "ar_integrators
                            "ar_descent_internal.h", "ar_rk45.h", "ar_rosenbrock.h")}
 MODEL_DEFINES = {DESCENT: ["-DAR_NO_THREADS"]}
 # FMI-layer files of one model beyond fmu_<name>.c (fmi/c/, split by concern: each under ~500 lines)
-FMI_MODEL_SOURCES = {"rotor": ("fmu_rotor_flap.c", "fmu_rotor_flap.h")}
+FMI_MODEL_SOURCES = {"rotor": ("fmu_rotor_flap.c", "fmu_rotor_flap.h"), "body": ("fmu_body6.c", "fmu_body.h")}
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-fvisibility=hidden", "-Wall"]
 # the oldest macOS the darwin binaries load on (LC_VERSION_MIN_MACOSX / LC_BUILD_VERSION minos; zig's
 # default would be its own host SDK's, 15.0): 11.0 is the first macOS on arm64; 10.13 on x86_64, the

@@ -20,6 +20,7 @@ from ..physics.body import STAGE_DIAMETER_M, STAGE_LENGTH_M, STAGE_MASS_KG, reco
 from ..physics.rotor import RotorGeometry
 from ..physics.structure import BladeStructure
 from .fmu_variables import Var, input_variable as _i, output_variable as _o, parameter as _p
+from .body6_spec import HUB_AIR_DEPS, SIX_DOF_LOAD_DEPS, body6_variables
 from .rotor_flap_spec import flap_constants, flap_variables
 
 MODEL_IDENTIFIERS = {"atmosphere": "AutorotationAtmosphere", "rotor": "AutorotationRotor",
@@ -261,7 +262,7 @@ def variables(component: str) -> list[Var]:
         ]
     if component == "body":
         mass = STAGE_MASS_KG + m_rec
-        air_in = ("thrust", "rho", "g", "m_recovery")
+        air_in = ("thrust", "rho", "g", "m_recovery") + SIX_DOF_LOAD_DEPS
         return [
             _p("stage_mass", 0, "Real", STAGE_MASS_KG, "stage mass without the recovery system [kg]", "kg"),
             _p("stage_length", 1, "Real", STAGE_LENGTH_M, "stage length (cylinder) [m]", "m"),
@@ -285,7 +286,7 @@ def variables(component: str) -> list[Var]:
                deps=air_in),
             _o("g_load", 16, -g / 9.80665, "a_v / 9.80665 [1]", deps=air_in),
             _o("stage_drag", 17, 0.0, "stage drag 1/2 rho Cd A v|v|, upward when descending (eq. 14) [N]", "N",
-               deps=("rho",)),
+               deps=("rho", "wind_u", "wind_v")),
             _o("mass", 18, mass, "total mass (stage_mass + m_recovery) mass_factor [kg]", "kg", deps=("m_recovery",)),
             _o("weight", 19, mass * g, "total weight mass g [N]", "N", deps=("g", "m_recovery")),
             _p("mass_factor", 20, "Real", 1.0, "dispersion of the total mass: mass = (stage_mass + m_recovery) "
@@ -310,9 +311,9 @@ def variables(component: str) -> list[Var]:
             _o("landing_x", 33, 0.0, "x at touchdown (0 before) [m]", "m", variability="discrete", initial="exact"),
             _o("landing_y", 34, 0.0, "y at touchdown (0 before) [m]", "m", variability="discrete", initial="exact"),
             _o("air_velocity_x", 35, 0.0, "in-plane air velocity relative to the stage (and the hub) towards east, "
-                                          "wind_u - v_x (connect rotor.V_h_x) [m/s]", "m/s", deps=("wind_u",)),
+                                          "wind_u - v_x (connect rotor.V_h_x) [m/s]", "m/s", deps=("wind_u",) + HUB_AIR_DEPS),
             _o("air_velocity_y", 36, 0.0, "the same towards north, wind_v - v_y (connect rotor.V_h_y) [m/s]", "m/s",
-               deps=("wind_v",)),
+               deps=("wind_v",) + HUB_AIR_DEPS),
             # issue 30: the inputs held over a step, for fixed-step external masters (libcosim, ecos,
             # OMSimulator; docs/fmi.md); at their defaults nothing changes
             _i("thrust_rate", 37, 0.0, "d thrust/dt of the rotor (connect rotor.thrust_rate): over a step "
@@ -338,6 +339,7 @@ def variables(component: str) -> list[Var]:
                                                 "first step after it, starting after deployment_time, adds the "
                                                 "thrust of [deployment_time, t] that the previous step lacked "
                                                 "(state) [1]", typ="Boolean", initial="exact"),
+            *body6_variables(),
         ]
     if component == "descent":
         return descent_variables()

@@ -4,7 +4,8 @@
 
 ``ar_generated.c/.h``   casadi's C for every function of :class:`.expressions.KernelBuilder`, of
                         :mod:`.eom_expressions` (the descent's equations of motion) and of
-                        :mod:`.flap_expressions` (the rotor FMU's quasi-steady flapping)
+                        :mod:`.flap_expressions` (the rotor FMU's quasi-steady flapping) and of
+                        :mod:`.body6_expressions` (body.fmu's six-degree-of-freedom rates)
 ``ar_constants.h``      grid sizes, ranges, limits and solver constants, taken from the Python core
 ``ar_model.c/.h``       copied from ``native/c/`` (with ``ar_api.c/.h``, a flat API for ctypes, and any
                         other hand-written C there): the glue (table loading, the section
@@ -40,7 +41,7 @@ from ..physics import oblique as _oblique
 # without limit, the core's (RotorGeometry refuses designs beyond them)
 from ..physics.polars import packaged_polar
 from ..physics.rotor import MAX_BLADES, MAX_SECTIONS, THETA_LIMIT_RAD
-from . import eom_expressions, flap_expressions, oblique_sections, sections
+from . import body6_expressions, eom_expressions, flap_expressions, oblique_sections, sections
 from .expressions import KernelBuilder, atmosphere_data, polar_data
 
 # airfoil name -> its polar table (same grid as the kernel's polar; ar_tables_load_polar)
@@ -185,8 +186,9 @@ def write_kernel(directory, polar=None) -> dict:
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
     builder = KernelBuilder(polar)
-    # the physics, the equations of motion, the rotor FMU's flapping
-    functions = builder.functions() + eom_expressions.functions() + flap_expressions.functions()
+    # the physics, the equations of motion, the rotor FMU's flapping, body.fmu's 6-DOF rates
+    functions = (builder.functions() + eom_expressions.functions() + flap_expressions.functions()
+                 + body6_expressions.functions())
     cg = ca.CodeGenerator("ar_generated.c", {"with_header": True, "with_export": False,
                                               "casadi_real": "double", "casadi_int": "long long int"})
     for f in functions:

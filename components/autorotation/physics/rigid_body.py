@@ -65,6 +65,15 @@ def quat_from_euler(phi, theta_b, psi_b, xp=math):
             cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy)
 
 
+def quat_to_euler(q0, q1, q2, q3, xp=NUMPY):
+    """(phi, theta_b, psi_b) rad, the roll-pitch-yaw (z-y-x) angles of a unit quaternion (the inverse
+    of :func:`quat_from_euler`; theta_b in [-pi/2, pi/2], by atan2 of its sine and cosine)."""
+    sp = xp.minimum(xp.maximum(2.0 * (q0 * q2 - q3 * q1), -1.0), 1.0)
+    return (xp.arctan2(2.0 * (q0 * q1 + q2 * q3), 1.0 - 2.0 * (q1 * q1 + q2 * q2)),
+            xp.arctan2(sp, xp.sqrt(xp.maximum(1.0 - sp * sp, 0.0))),
+            xp.arctan2(2.0 * (q0 * q3 + q1 * q2), 1.0 - 2.0 * (q2 * q2 + q3 * q3)))
+
+
 def tilt_rad(q0, q1, q2, q3, xp=NUMPY):
     """Angle between the stage axis z_b and the vertical (rad)."""
     C = quat_to_matrix(q0, q1, q2, q3)

@@ -56,9 +56,10 @@ from ..physics.backend import NUMPY
 from ..physics.flapping import (HINGE_OFFSET_MAX_FRACTION, HubFlap, blade_flap_properties, blade_mass_distribution, flap_accelerations,
                                 flapped_blade_loads, hub_moment, lock_number, quasi_steady_flapping, tpp_normal)
 from ..physics.oblique import azimuth_groups
-from ..physics.rigid_body import (cross, gyrostat_rates, heights, mass_properties, mat_t_vec, quat_to_matrix,
+from ..physics.rigid_body import (cross, heights, mass_properties, mat_t_vec, quat_to_matrix,
                                   tilt_rad)
-from ..physics.stage_aero import SLENDER_BODY_CN_ALPHA, stage_loads
+from ..physics.six_dof_body import body_rates, wind_up
+from ..physics.stage_aero import SLENDER_BODY_CN_ALPHA
 from ..physics.body import cylinder_normal_cd
 from .model import DescentModel
 from .scenario import Design, Scenario
@@ -69,11 +70,6 @@ FLAP_OPTIONS = ("quasi-steady", "dynamic")
 MODEL_PARAMETERS = ("rotor_height_m", "ballast_kg", "stage_cg_above_base_m", "stage_transverse_kg_m2",
                     "stage_axial_kg_m2", "flap_spring_N_m_rad", "stage_cn_alpha")   # with_parameters
 LIFT_SLOPE_RE = 5e5   # Reynolds number at which the flapping's lift slope is read from the polar
-
-
-def _up(wind):
-    """The upward component (m/s) of a wind given as (u, v) (0: horizontal) or (u, v, w)."""
-    return wind[2] if len(wind) > 2 else 0.0
 
 
 def polar_lift_slope(polar, reynolds=LIFT_SLOPE_RE, alpha_deg=2.0):
@@ -164,7 +160,7 @@ class SixDofModel:
         ve, quat, wb, Om = [s[3], s[4], s[5]], [s[6], s[7], s[8], s[9]], [s[10], s[11], s[12]], s[13]
         C = quat_to_matrix(*quat)
         wxr = cross(wb, list(self.r_hub))
-        air_hub = mat_t_vec(C, [wind_hub[0] - ve[0], wind_hub[1] - ve[1], _up(wind_hub) - ve[2]])
+        air_hub = mat_t_vec(C, [wind_hub[0] - ve[0], wind_hub[1] - ve[1], wind_up(wind_hub) - ve[2]])
         w = [air_hub[i] - wxr[i] for i in range(3)]
         # 2. flapping (hub frame): quasi-steady, or the multiblade states and their accelerations
         fargs = (w[2] - v_i, w[0], w[1], Om, wb[0], wb[1], d.theta_rad, rho, self.lift_slope, d.chord_m,
@@ -204,16 +200,11 @@ class SixDofModel:
             F, Q, M_bx, M_by = [v / n_psi for v in sums[:3]], sums[3] / n_psi, sums[4] / n_psi, sums[5] / n_psi
         # 5. hub moment on the rotor from the flap equation
         M_hub = [*hub_moment(b1c, b1s, Om, d.nb, hub, self.S_b, self.I_b, wb[0], wb[1]), 0.0]
-        # 6. the stage
-        air_cg = mat_t_vec(C, [wind_body[0] - ve[0], wind_body[1] - ve[1], _up(wind_body) - ve[2]])
-        F_s, M_s = stage_loads(air_cg, wb, rho, self.stage.length_m, self.stage.diameter_m,
-                               self.mass.cg_above_base_m, self.drag_area_m2, self.crossflow_cd, xp,
-                               self.stage_cn_alpha)
-        rF = cross(list(self.r_hub), F)
-        F_b = [F[i] + F_s[i] for i in range(3)]
-        M_b = [rF[i] + M_hub[i] + M_s[i] for i in range(3)]
-        a, dq, dw, dOm = gyrostat_rates(self.mass, quat, wb, Om, F_b, M_b, Q, g)
-        xdot = [ve[0], ve[1], ve[2], a[0], a[1], a[2], *dq, *dw, dOm]
+        # 6.-7. the stage and the rigid body (physics/six_dof_body.py, also body.fmu's dof = 6)
+        xdot, dOm, F_s = body_rates(self.mass, self.r_hub, self.stage.length_m, self.stage.diameter_m,
+                                    self.drag_area_m2, self.crossflow_cd, self.stage_cn_alpha, ve, quat, wb, Om, F,
+                                    M_hub, Q, wind_body, rho, g, xp)
+        xdot = [*xdot, dOm]
         if flap == "dynamic":
             acc = calls.get("flap_accelerations", flap_accelerations)
             xdot += [bd[0], bd[1], bd[2], *acc((b0, b1c, b1s), bd, *fargs)]

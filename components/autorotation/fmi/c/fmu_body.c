@@ -25,6 +25,7 @@
  * values are the inputs bit for bit. */
 #include "fmu_core.h"
 #include "fmu_model.h"
+#include "fmu_body.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -58,7 +59,11 @@ static int parameters(FmuInstance *fi, char *err, size_t n_err) {
         snprintf(err, n_err, "parameters stage_length / stage_diameter give no finite drag area");
         return AR_EINPUT;
     }
-    return AR_OK;
+    if (V(dof) != 3 && V(dof) != 6) {
+        snprintf(err, n_err, "parameter dof must be 3 or 6, got %g", V(dof));
+        return AR_EINPUT;
+    }
+    return V(dof) == 6 ? fmu_body6_parameters(fi, err, n_err) : AR_OK;
 }
 
 static void initialize(FmuInstance *fi) {
@@ -71,6 +76,7 @@ static void initialize(FmuInstance *fi) {
     V(v_y) = V(vy0);
     V(landing_x) = V(landing_y) = 0.;
     V(deployment_carried) = 0.;
+    fmu_body6_initialize(fi);
 }
 
 static int check_inputs(FmuInstance *fi, char *err, size_t n_err) {
@@ -93,7 +99,7 @@ static int check_inputs(FmuInstance *fi, char *err, size_t n_err) {
         snprintf(err, n_err, "input m_recovery must be >= 0 kg, got %g", V(m_recovery));
         return AR_EINPUT;
     }
-    return AR_OK;
+    return V(dof) == 6 ? fmu_body6_check_inputs(fi, err, n_err) : AR_OK;
 }
 
 static double crossflow_area(FmuInstance *fi) {
@@ -105,6 +111,7 @@ static double mass(FmuInstance *fi) { return (V(stage_mass) + V(m_recovery)) * V
 static int outputs(FmuInstance *fi, char *err, size_t n_err) {
     double drag = 0., a_v = 0., m;
     if (check_inputs(fi, err, n_err) != AR_OK) return AR_EINPUT;
+    if (V(dof) == 6) return fmu_body6_outputs(fi, err, n_err);
     m = mass(fi);
     if (V(touched_down) == 0) ar_body(&fi->work, V(thrust), V(rho), V(v), m, V(g), fi->drag_area, &drag, &a_v);
     if (!isfinite(drag) || !isfinite(a_v)) { snprintf(err, n_err, "non-finite acceleration"); return AR_ENUMERIC; }
@@ -123,20 +130,23 @@ static int outputs(FmuInstance *fi, char *err, size_t n_err) {
         V(air_velocity_x) = V(touched_down) == 0 ? V(wind_u) - V(v_x) : 0.;
         V(air_velocity_y) = V(touched_down) == 0 ? V(wind_v) - V(v_y) : 0.;
     }
+    V(hub_air_up) = V(v); /* upright: the hub's air comes up at the descent speed */
+    V(h_hub) = V(h) + V(rotor_height);
+    V(h_mid) = V(h) + 0.5 * V(stage_length);
     return AR_OK;
 }
 
-#define NS 6 /* the states (h, v, x, y, v_x, v_y) */
+#define NS 6 /* dof = 3: the states (h, v, x, y, v_x, v_y) */
+#define NMAX FMU_BODY_MAX_NS
 
-/* what the step holds: the mass, the cross-flow drag area, the thrust and the density (the inputs,
- * corrected for a master that hands over the previous communication point's outputs) */
-typedef struct { double m, cna, thrust, rho; } Held;
+typedef FmuBodyHeld Held;
+typedef void (*Rates)(FmuInstance *fi, const double *y, const Held *k, double *dy);
 
 /* the rates of (h, v, x, y, v_x, v_y) with the inputs held: the descent's generated equations of
  * motion (ar_eom_rates, physics/equations.py) with the rotor's thrust and in-plane force as inputs
  * (deployed: the rotor FMU's outputs are 0 while it is stowed; no rotor torque, omega is not a state
  * here) */
-static void rates(FmuInstance *fi, const double y[NS], const Held *k, double dy[NS]) {
+static void rates(FmuInstance *fi, const double *y, const Held *k, double *dy) {
     ArEomIn e;
     double r[AR_EOM_N_RATES];
     int j;
@@ -155,24 +165,30 @@ static void rates(FmuInstance *fi, const double y[NS], const Held *k, double dy[
     dy[5] = r[7]; /* dv_y/dt */
 }
 
+/* the number of states, their rates and the height of the stage's base of a state, by dof */
+static int n_states(FmuInstance *fi) { return V(dof) == 6 ? NMAX : NS; }
+static Rates rates_of(FmuInstance *fi) { return V(dof) == 6 ? fmu_body6_rates : rates; }
+static double base_height(FmuInstance *fi, const double *y) { return V(dof) == 6 ? fmu_body6_height(fi, y) : y[0]; }
+
 /* one classical RK4 step of length s from y (autorotation.fmi.fmu_support.rk4 with one substep) */
-static void rk4_step(FmuInstance *fi, const double y[NS], double s, const Held *k, double out[NS]) {
-    double k1[NS], k2[NS], k3[NS], k4[NS], t[NS];
-    int j;
-    rates(fi, y, k, k1);
-    for (j = 0; j < NS; ++j) t[j] = y[j] + 0.5 * s * k1[j];
-    rates(fi, t, k, k2);
-    for (j = 0; j < NS; ++j) t[j] = y[j] + 0.5 * s * k2[j];
-    rates(fi, t, k, k3);
-    for (j = 0; j < NS; ++j) t[j] = y[j] + s * k3[j];
-    rates(fi, t, k, k4);
-    for (j = 0; j < NS; ++j) out[j] = y[j] + s / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+static void rk4_step(FmuInstance *fi, const double *y, double s, const Held *k, double *out) {
+    double k1[NMAX], k2[NMAX], k3[NMAX], k4[NMAX], t[NMAX];
+    int j, n = n_states(fi);
+    Rates f = rates_of(fi);
+    f(fi, y, k, k1);
+    for (j = 0; j < n; ++j) t[j] = y[j] + 0.5 * s * k1[j];
+    f(fi, t, k, k2);
+    for (j = 0; j < n; ++j) t[j] = y[j] + 0.5 * s * k2[j];
+    f(fi, t, k, k3);
+    for (j = 0; j < n; ++j) t[j] = y[j] + s * k3[j];
+    f(fi, t, k, k4);
+    for (j = 0; j < n; ++j) out[j] = y[j] + s / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
 }
 
-static double height_after(FmuInstance *fi, const double y[NS], double s, const Held *k) {
-    double out[NS];
+static double height_after(FmuInstance *fi, const double *y, double s, const Held *k) {
+    double out[NMAX];
     rk4_step(fi, y, s, k, out);
-    return out[0];
+    return base_height(fi, out);
 }
 
 typedef struct { FmuInstance *fi; const double *y; const Held *k; } HeightAfter;
@@ -183,16 +199,16 @@ static double height_after_ctx(void *ctx, double s) {
 }
 
 /* the substep length s in [xa, xb] at which h(s) = 0 (scipy's brentq: ar_brentq) */
-static double brentq(FmuInstance *fi, const double y[NS], const Held *k, double xa, double xb, double xtol) {
+static double brentq(FmuInstance *fi, const double *y, const Held *k, double xa, double xb, double xtol) {
     HeightAfter c;
     c.fi = fi; c.y = y; c.k = k;
     return ar_brentq(height_after_ctx, &c, xa, xb, xtol, 4 * 2.220446049250313e-16);
 }
 
 static int step(FmuInstance *fi, double t, double h, char *err, size_t n_err) {
-    double y[NS], y1[NS], dt, tau;
+    double y[NMAX], y1[NMAX], dt, tau;
     Held k;
-    int n, i, j;
+    int n, i, j, ns = n_states(fi);
     if (check_inputs(fi, err, n_err) != AR_OK) return AR_EINPUT;
     if (V(touched_down) != 0) return AR_OK; /* landed: nothing integrates */
     dt = fmu_rk4_substeps(h, V(dt_internal), &n);
@@ -225,32 +241,43 @@ static int step(FmuInstance *fi, double t, double h, char *err, size_t n_err) {
                  k.thrust, k.rho);
         return AR_EINPUT;
     }
-    y[0] = V(h);
-    y[1] = V(v);
-    y[2] = V(x); y[3] = V(y); y[4] = V(v_x); y[5] = V(v_y);
+    if (V(dof) == 6) {
+        if (fmu_body6_load(fi, y, err, n_err) != AR_OK) return AR_ENUMERIC;
+    } else {
+        y[0] = V(h);
+        y[1] = V(v);
+        y[2] = V(x); y[3] = V(y); y[4] = V(v_x); y[5] = V(v_y);
+    }
     for (i = 0; i < n; ++i) {
+        int bad = 0;
         rk4_step(fi, y, dt, &k, y1);
-        if (!isfinite(y1[0]) || !isfinite(y1[1]) || !isfinite(y1[2]) || !isfinite(y1[3]) || !isfinite(y1[4])
-            || !isfinite(y1[5])) {
+        for (j = 0; j < ns; ++j) bad |= !isfinite(y1[j]);
+        if (bad) {
             snprintf(err, n_err, "the state (h, v) became (%g, %g); try a smaller step", y1[0], y1[1]);
             return AR_ENUMERIC;
         }
-        if (y1[0] <= 0.0) { /* touchdown inside this substep: locate it on the same RK4 step */
-            double td[NS];
+        if (base_height(fi, y1) <= 0.0) { /* touchdown inside this substep: locate it on the same RK4 step */
+            double td[NMAX];
             tau = brentq(fi, y, &k, 0.0, dt, 1e-13);
             rk4_step(fi, y, tau, &k, td);
-            V(touchdown_speed) = td[1];
             V(touchdown_time) = t + i * dt + tau;
+            V(touched_down) = 1.;
+            if (V(dof) == 6) { fmu_body6_touchdown(fi, td); return AR_OK; }
+            V(touchdown_speed) = td[1];
             V(h) = 0.;
             V(v) = 0.;
             V(x) = V(landing_x) = td[2];
             V(y) = V(landing_y) = td[3];
             V(v_x) = V(v_y) = 0.;
-            V(touched_down) = 1.;
             return AR_OK;
         }
-        for (j = 0; j < NS; ++j) y[j] = y1[j];
+        for (j = 0; j < ns; ++j) y[j] = y1[j];
+        if (V(dof) == 6 && fmu_body6_store(fi, y) != AR_OK) {
+            snprintf(err, n_err, "the 6-DOF state's outputs are not finite; try a smaller step");
+            return AR_ENUMERIC;
+        }
     }
+    if (V(dof) == 6) return AR_OK;
     V(h) = y[0];
     V(v) = y[1];
     V(x) = y[2]; V(y) = y[3]; V(v_x) = y[4]; V(v_y) = y[5];

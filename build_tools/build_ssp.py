@@ -125,6 +125,30 @@ CONNECTIONS = [  # (start element, start connector, end element, end connector)
     ("rotor", "rotor_deployed", "body", "rotor_deployed"),  # Boolean: the deployment as an event
     ("rotor", "deployment_time", "body", "deployment_time"),
 ]
+# descent6.ssp (``--six-dof``): body.fmu with dof = 6 (issue 27, item 8), the channels of
+# autorotation/fmi/coupling6.py: the rotor sees the hub's air velocity and the body's attitude and
+# rates, the body the rotor's hub force and moment, speed and inertia; two more atmosphere instances
+# give the wind at mid-stage (the stage's loads) and at the hub (the rotor's air); rho, mu, g stay
+# those at the stage's base, h (as the in-process 6-DOF)
+SIX_DOF_INSTANCES = {"atmosphere_mid": "atmosphere", "atmosphere_hub": "atmosphere"}  # instance -> FMU
+_REPLACED = {("body", "v", "rotor", "V_c"): ("body", "hub_air_up", "rotor", "V_c"),
+             ("atmosphere", "wind_u", "body", "wind_u"): ("atmosphere_mid", "wind_u", "body", "wind_u"),
+             ("atmosphere", "wind_v", "body", "wind_v"): ("atmosphere_mid", "wind_v", "body", "wind_v")}
+CONNECTIONS6 = [_REPLACED.get(c, c) for c in CONNECTIONS] + [
+    ("body", "h_mid", "atmosphere_mid", "h"),
+    ("body", "h_hub", "atmosphere_hub", "h"),
+    ("atmosphere_hub", "wind_u", "body", "wind_hub_u"),
+    ("atmosphere_hub", "wind_v", "body", "wind_hub_v"),
+    *(("body", n, "rotor", n) for n in ("p", "q", "r", "phi", "theta_b", "psi_b")),
+    ("rotor", "H_x", "body", "hub_force_x"),
+    ("rotor", "H_y", "body", "hub_force_y"),
+    ("rotor", "flap_hub_moment_x", "body", "hub_moment_x"),
+    ("rotor", "flap_hub_moment_y", "body", "hub_moment_y"),
+    ("rotor", "omega", "body", "omega"),
+    ("rotor", "I_rotor", "body", "I_rotor"),
+]
+SSP6_SCENARIO = Scenario(h0_m=SSP_SCENARIO.h0_m, mass_factor=SSP_SCENARIO.mass_factor, t_deploy_s=SSP_SCENARIO.t_deploy_s,
+                         dof=6)
 STOP_TIME = 400.0
 BASE_STEP = 0.05
 BASE_UNITS = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")  # SSP/FMI BaseUnit exponent order
@@ -225,27 +249,35 @@ def bindings(variables: dict, design: Design, scenario: Scenario) -> dict:
     return out
 
 
-def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = SSP_SCENARIO) -> bytes:
+def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario | None = None,
+              six_dof: bool = False) -> bytes:
+    """The SSD of descent.ssp, or with ``six_dof`` of descent6.ssp (CONNECTIONS6, SSP6_SCENARIO)."""
     for prefix, ns in (("ssd", SSD_NS), ("ssc", SSC_NS), ("ssv", SSV_NS), ("osp", OSP_NS),
                        ("oms", OMS_NS)):
         ET.register_namespace(prefix, ns)
-    mds = {c: read_model_description(str(fmu_dir / f"{c}.fmu")) for c in COMPONENTS}
+    scenario = scenario or (SSP6_SCENARIO if six_dof else SSP_SCENARIO)
+    wiring = CONNECTIONS6 if six_dof else CONNECTIONS
+    fmu_of = {c: c for c in element_order(fmu_dir)} | (SIX_DOF_INSTANCES if six_dof else {})  # instance -> FMU
+    mds = {i: read_model_description(str(fmu_dir / f"{c}.fmu")) for i, c in fmu_of.items()}
     variables = {c: {v.name: v for v in md.modelVariables} for c, md in mds.items()}
-    params = bindings(variables, design, scenario)
+    params = bindings({c: variables[c] for c in COMPONENTS}, design, scenario)
+    params.update({i: params[c] for i, c in fmu_of.items() if i not in params})
     used = {}
-    for a, ao, b, bi in CONNECTIONS:
+    for a, ao, b, bi in wiring:
         used.setdefault(a, set()).add(ao)
         used.setdefault(b, set()).add(bi)
 
-    root = ET.Element(_q(SSD_NS, "SystemStructureDescription"), version="1.0", name="descent")
-    system = ET.SubElement(root, _q(SSD_NS, "System"), name="descent",
-                           description="axial autorotative descent: atmosphere, rotor, body "
+    name = "descent6" if six_dof else "descent"
+    root = ET.Element(_q(SSD_NS, "SystemStructureDescription"), version="1.0", name=name)
+    system = ET.SubElement(root, _q(SSD_NS, "System"), name=name,
+                           description=("six-degree-of-freedom" if six_dof else "axial") +
+                                       " autorotative descent: atmosphere, rotor, body "
                                        "(GA design from 2500 m, 5 % heavier, deployed at 4 s, "
                                        "no flare)")
     elements = ET.SubElement(system, _q(SSD_NS, "Elements"))
-    for c in element_order(fmu_dir):
+    for c, fmu in fmu_of.items():
         comp = ET.SubElement(elements, _q(SSD_NS, "Component"), name=c,
-                             type="application/x-fmu-sharedlibrary", source=f"resources/{c}.fmu")
+                             type="application/x-fmu-sharedlibrary", source=f"resources/{fmu}.fmu")
         conns = ET.SubElement(comp, _q(SSD_NS, "Connectors"))
         for v in mds[c].modelVariables:  # model-description order, only the connected ones
             if v.name not in used.get(c, ()) or v.causality not in ("input", "output"):
@@ -264,7 +296,7 @@ def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = SSP
                 p = ET.SubElement(plist, _q(SSV_NS, "Parameter"), name=name)
                 ET.SubElement(p, _q(SSV_NS, tag), value=_value(tag, value))
     connections = ET.SubElement(system, _q(SSD_NS, "Connections"))
-    for a, ao, b, bi in CONNECTIONS:
+    for a, ao, b, bi in wiring:
         for comp, name in ((a, ao), (b, bi)):
             if name not in variables[comp]:
                 raise SystemExit(f"{comp}.fmu has no variable {name!r}")
@@ -293,10 +325,10 @@ def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = SSP
     return ET.tostring(root, encoding="UTF-8", xml_declaration=True) + b"\n"
 
 
-def build_ssp(fmu_dir: Path = ROOT / "fmus", out: Path | None = None) -> Path:
+def build_ssp(fmu_dir: Path = ROOT / "fmus", out: Path | None = None, six_dof: bool = False) -> Path:
     fmu_dir = Path(fmu_dir)
-    out = Path(out) if out is not None else fmu_dir / "descent.ssp"
-    entries = {"SystemStructure.ssd": build_ssd(fmu_dir)}
+    out = Path(out) if out is not None else fmu_dir / ("descent6.ssp" if six_dof else "descent.ssp")
+    entries = {"SystemStructure.ssd": build_ssd(fmu_dir, six_dof=six_dof)}
     for c in COMPONENTS:
         entries[f"resources/{c}.fmu"] = (fmu_dir / f"{c}.fmu").read_bytes()
     _write_zip(out, entries)  # sorted, fixed timestamps: byte-identical rebuilds
@@ -306,9 +338,12 @@ def build_ssp(fmu_dir: Path = ROOT / "fmus", out: Path | None = None) -> Path:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--fmus", type=Path, default=ROOT / "fmus", help="directory of the component FMUs")
-    p.add_argument("--out", type=Path, default=None, help="output .ssp (default FMUS/descent.ssp)")
+    p.add_argument("--out", type=Path, default=None,
+                   help="output .ssp (default FMUS/descent.ssp, with --six-dof FMUS/descent6.ssp)")
+    p.add_argument("--six-dof", action="store_true",
+                   help="descent6.ssp: body.fmu in six degrees of freedom (CONNECTIONS6)")
     a = p.parse_args(argv)
-    path = build_ssp(a.fmus, a.out)
+    path = build_ssp(a.fmus, a.out, six_dof=a.six_dof)
     print(f"built {path} ({path.stat().st_size / 1e6:.2f} MB)")
     return 0
 

@@ -1,4 +1,4 @@
-"""body.fmu's six-degree-of-freedom variables (issue 27, item 8; VR 48-77; :mod:`.native_spec` lists
+"""body.fmu's six-degree-of-freedom variables (issue 27, item 8; VR 48-78; :mod:`.native_spec` lists
 them in the body's table): the parameter ``dof`` (3, the default: today's translation-only body,
 bit for bit; 6: the rigid body of :func:`autorotation.physics.six_dof_body.body_rates`, the same
 Python as the in-process ``Scenario(dof=6)``, generated C ``ar_body6``,
@@ -36,9 +36,9 @@ def body6_variables() -> list[Var]:
                                                        "control mass there) [m]", "m"),
         _p("stage_cn_alpha", 50, "Real", SLENDER_BODY_CN_ALPHA, "dof = 6: the stage's windward-end normal-force "
                                                                 "slope (Barrowman; 0..10, 0: none) [1/rad]", "1/rad"),
-        _p("phi0", 51, "Real", 0.0, "dof = 6: initial roll angle (Z-Y-X) [rad]", "rad"),
-        _p("theta0", 52, "Real", 0.0, "dof = 6: initial pitch angle [rad]", "rad"),
-        _p("psi0", 53, "Real", 0.0, "dof = 6: initial yaw angle [rad]", "rad"),
+        _p("phi0", 51, "Real", 0.0, "dof = 6: roll angle (Z-Y-X) at the deployment [rad]", "rad"),
+        _p("theta0", 52, "Real", 0.0, "dof = 6: pitch angle at the deployment [rad]", "rad"),
+        _p("psi0", 53, "Real", 0.0, "dof = 6: yaw angle at the deployment [rad]", "rad"),
         _i("hub_force_x", 54, 0.0, "dof = 6: the rotor's in-plane force on the hub along x_b (its H-force, body "
                                    "axes; the force along z_b is the input thrust) [N]", "N"),
         _i("hub_force_y", 55, 0.0, "dof = 6: the rotor's in-plane force on the hub along y_b [N]", "N"),
@@ -68,7 +68,9 @@ def body6_variables() -> list[Var]:
                                   "[m/s]", "m/s", deps=HUB_AIR_DEPS),
         *[_o(f"quat{k}", 73 + k, 1.0 if k == 0 else 0.0, f"attitude quaternion component q{k}, body to earth "
                                                           "(state) [1]") for k in range(4)],
-        _o("h_cg", 77, 0.0, "dof = 6: height of the centre of mass (state; set from h0 and the attitude at the "
-                            "first evaluation, with the mass properties of the inputs m_recovery, I_rotor then) "
-                            "[m]", "m"),
+        _o("h_cg", 77, 0.0, "dof = 6: height of the centre of mass (state; set at the deployment from h and "
+                            "the attitude phi0, theta0, psi0, with the mass properties of the inputs then) [m]", "m"),
+        _o("attitude_free", 78, False, "dof = 6: the attitude is a state, from the first step with the input "
+                                       "rotor_deployed on (before: the stowed fall, translation only, upright, "
+                                       "as the in-process 6-DOF's; state) [1]", typ="Boolean", initial="exact"),
     ]

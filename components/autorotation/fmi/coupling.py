@@ -28,6 +28,8 @@ reads and writes the master's ``cache`` dict (h, v, omega, thrust, rho, ... at t
 """
 from __future__ import annotations
 
+from .coupling6 import SixDofChannels
+
 COUPLINGS = ("gs", "pc")  # plain Gauss-Seidel (order 1), predictor-corrector Gauss-Seidel (order 2)
 
 ROTOR_INPUTS = ("V_c", "rho", "mu", "theta", "weight", "h")  # h: ground effect (native rotor only)
@@ -65,9 +67,12 @@ class Coupling:
     component at the start of a step (fault injection in tests).  ``n_passes`` counts the
     Gauss-Seidel passes (every trial, predictor and corrector included)."""
 
-    def __init__(self, comps: dict, kind: str = "gs", input_hook=None, horizontal: bool = False):
+    def __init__(self, comps: dict, kind: str = "gs", input_hook=None, horizontal: bool = False,
+                 six_dof: bool = False):
         if kind not in COUPLINGS:
             raise ValueError(f"coupling must be one of {COUPLINGS}, got {kind!r}")
+        if six_dof and (kind != "gs" or not horizontal):
+            raise ValueError("the 6-DOF coupling is Gauss-Seidel (coupling='gs') with the horizontal channels")
         self.horizontal = bool(horizontal)
         self._H_start = (0.0, 0.0)  # the rotor's H-force at the start of a predictor pass (pc)
         self.kind = kind
@@ -99,6 +104,7 @@ class Coupling:
             self.rot_H = rot.port(list(ROTOR_H_OUTPUTS))
             self.bod_in = bod.port(list(self.bod_in[3]) + list(BODY_H_INPUTS))
             self.bod_xy = bod.port(list(BODY_H_OUTPUTS))
+        self.six = SixDofChannels(comps) if six_dof else None   # coupling6.py
 
     def bind(self, mass_kg: float, m_recovery: float):
         """The vehicle's total mass (weight input of the rotor) and the recovery mass (body)."""
@@ -195,6 +201,8 @@ class Coupling:
         if self.horizontal:  # the wind at h(t) into the body, its air velocity (feedthrough) into the rotor
             c["wind_u"], c["wind_v"] = wu, wv = atm.get_port(self.atm_wind)
             bod.set_port(self.bod_wind, [wu, wv])
+            if self.six is not None:   # 6-DOF: the winds at mid-stage and at the hub instead
+                self.six.winds(c)
             if corrector is None:
                 c["V_h_x"], c["V_h_y"] = bod.get_port(self.bod_air)
             else:  # the air velocity at the midpoint: the wind at h_mid less the midpoint ground velocity
@@ -204,6 +212,8 @@ class Coupling:
                "theta": theta, "weight": self.mass_kg * g, "h": vals[0]}
         if self.horizontal:
             src.update(V_h_x=c["V_h_x"], V_h_y=c["V_h_y"])
+        if self.six is not None:   # the hub's air velocity and the body's attitude and rates
+            self.six.rotor_inputs(src)
         vals = [src[n] for n in self.rot_in[3]]
         if hook:
             vals = self._hook("rotor", t, self.rot_in[3], vals)
@@ -240,6 +250,10 @@ class Coupling:
         if hook:
             vals = self._hook("body", t, self.bod_in[3], vals)
         bod.set_port(self.bod_in, vals)
+        if self.six is not None:   # the rotor's hub loads of its step's end
+            self.six.body_inputs()
         bod.do_step(t, H)
         self.read_body(c)
+        if self.six is not None:
+            self.six.read(c)
         return T_start

@@ -86,6 +86,8 @@ def parameter_values(design: Design, scenario: Scenario, variables: dict, intern
         ("body", ("stage_length", "length"), float(st.length_m), False, None),
         ("body", ("stage_diameter", "diameter"), float(st.diameter_m), False, None),
     ]
+    if sc.dof == 6:  # six degrees of freedom (issue 27): required (a body.fmu without them fails loudly)
+        table += [("body", ("dof",), 6, True, None), ("body", ("rotor_height",), float(sc.rotor_height_m), True, None)]
     if sc.horizontal:  # the wind and the horizontal channels (issue 20): required, never silently dropped
         table += horizontal_parameters(sc)
     if internal_step is not None:
@@ -182,7 +184,8 @@ class FmuSet:
                 self.comp[cname].set(name, value)
         for c in self.comp.values():
             c.initialize(0.0, stop_time)
-        self.link = Coupling(self.comp, coupling, input_hook, horizontal=scenario.horizontal)
+        six = scenario.dof == 6
+        self.link = Coupling(self.comp, coupling, input_hook, horizontal=scenario.horizontal or six, six_dof=six)
         const = self.link.rotor_constants()
         geometry = design.geometry()
         self.m_recovery = const.get("m_recovery", float(geometry.recovery_mass_kg))

@@ -201,6 +201,7 @@ class CoSimulation(_state.MasterState):
         self.flare_t = None
         self.landed = False
         self.touchdown = None  # (t, v) once landed
+        self.attitude_diverged = None  # 6-DOF: (t, h, x, y) where the tilt reached its limit (stepping.py)
         self.recorder = ResultRecorder()
         self.n_accepted = self.n_rejected = 0
         self._record()
@@ -311,6 +312,12 @@ class CoSimulation(_state.MasterState):
         stats = dict(n_steps_accepted=self.n_accepted, n_steps_rejected=self.n_rejected,
                      n_fmu_steps=self.n_coupled, wall_time_s=float(wall_time_s),
                      landed=self.landed, **extra)
+        if "max_tilt" in self.cache:   # 6-DOF: body.fmu's attitude summary
+            stats.update(max_tilt_deg=math.degrees(self.cache["max_tilt"]),
+                         attitude_diverged=self.attitude_diverged is not None)
+            if self.attitude_diverged is not None:   # no touchdown figures from outside the model's range
+                stats.update(attitude_diverged_time_s=self.attitude_diverged[0], touchdown_time_s=None,
+                             touchdown_speed_m_s=None)
         return self.recorder.result(self.design, self.scenario, self.mass_kg, self.m_recovery,
                                     self.flare_t, self.touchdown, stats)
 

@@ -92,7 +92,20 @@ class FixedStepping(_Stepping):
                 m._record()
                 if ev == "flare":
                     self.start_flare()
+                if self.tilted(m.cache):
+                    return
             self.check_time()
+
+    def tilted(self, c) -> bool:
+        """6-DOF (the cache carries the body's tilt): the descent stops, as the in-process 6-DOF's,
+        once the tilt reaches TILT_LIMIT_DEG (outside the model's small-angle range); the master's
+        ``attitude_diverged`` records (t s, h m, x m, y m) there."""
+        from ..simulation.six_dof_descent import TILT_LIMIT_DEG
+
+        if c.get("tilt", 0.0) < math.radians(TILT_LIMIT_DEG):
+            return False
+        self.m.attitude_diverged = (self.m.t, c["h"], c.get("x", 0.0), c.get("y", 0.0))
+        return True
 
 
 class AdaptiveStepping(_Stepping):

@@ -111,7 +111,7 @@ static double mass(FmuInstance *fi) { return (V(stage_mass) + V(m_recovery)) * V
 static int outputs(FmuInstance *fi, char *err, size_t n_err) {
     double drag = 0., a_v = 0., m;
     if (check_inputs(fi, err, n_err) != AR_OK) return AR_EINPUT;
-    if (V(dof) == 6) return fmu_body6_outputs(fi, err, n_err);
+    if (V(attitude_free) != 0) return fmu_body6_outputs(fi, err, n_err);
     m = mass(fi);
     if (V(touched_down) == 0) ar_body(&fi->work, V(thrust), V(rho), V(v), m, V(g), fi->drag_area, &drag, &a_v);
     if (!isfinite(drag) || !isfinite(a_v)) { snprintf(err, n_err, "non-finite acceleration"); return AR_ENUMERIC; }
@@ -165,10 +165,13 @@ static void rates(FmuInstance *fi, const double *y, const Held *k, double *dy) {
     dy[5] = r[7]; /* dv_y/dt */
 }
 
-/* the number of states, their rates and the height of the stage's base of a state, by dof */
-static int n_states(FmuInstance *fi) { return V(dof) == 6 ? NMAX : NS; }
-static Rates rates_of(FmuInstance *fi) { return V(dof) == 6 ? fmu_body6_rates : rates; }
-static double base_height(FmuInstance *fi, const double *y) { return V(dof) == 6 ? fmu_body6_height(fi, y) : y[0]; }
+/* the number of states, their rates and the height of the stage's base of a state: translation only
+ * (dof = 3, and dof = 6 before the deployment) or the rigid body (attitude_free) */
+static int n_states(FmuInstance *fi) { return V(attitude_free) != 0 ? NMAX : NS; }
+static Rates rates_of(FmuInstance *fi) { return V(attitude_free) != 0 ? fmu_body6_rates : rates; }
+static double base_height(FmuInstance *fi, const double *y) {
+    return V(attitude_free) != 0 ? fmu_body6_height(fi, y) : y[0];
+}
 
 /* one classical RK4 step of length s from y (autorotation.fmi.fmu_support.rk4 with one substep) */
 static void rk4_step(FmuInstance *fi, const double *y, double s, const Held *k, double *out) {
@@ -208,7 +211,7 @@ static double brentq(FmuInstance *fi, const double *y, const Held *k, double xa,
 static int step(FmuInstance *fi, double t, double h, char *err, size_t n_err) {
     double y[NMAX], y1[NMAX], dt, tau;
     Held k;
-    int n, i, j, ns = n_states(fi);
+    int n, i, j, ns;
     if (check_inputs(fi, err, n_err) != AR_OK) return AR_EINPUT;
     if (V(touched_down) != 0) return AR_OK; /* landed: nothing integrates */
     dt = fmu_rk4_substeps(h, V(dt_internal), &n);
@@ -241,7 +244,9 @@ static int step(FmuInstance *fi, double t, double h, char *err, size_t n_err) {
                  k.thrust, k.rho);
         return AR_EINPUT;
     }
-    if (V(dof) == 6) {
+    if (V(dof) == 6 && V(rotor_deployed) != 0) V(attitude_free) = 1.; /* the 6-DOF from the deployment on */
+    ns = n_states(fi);
+    if (V(attitude_free) != 0) {
         if (fmu_body6_load(fi, y, err, n_err) != AR_OK) return AR_ENUMERIC;
     } else {
         y[0] = V(h);
@@ -262,7 +267,7 @@ static int step(FmuInstance *fi, double t, double h, char *err, size_t n_err) {
             rk4_step(fi, y, tau, &k, td);
             V(touchdown_time) = t + i * dt + tau;
             V(touched_down) = 1.;
-            if (V(dof) == 6) { fmu_body6_touchdown(fi, td); return AR_OK; }
+            if (V(attitude_free) != 0) { fmu_body6_touchdown(fi, td); return AR_OK; }
             V(touchdown_speed) = td[1];
             V(h) = 0.;
             V(v) = 0.;
@@ -272,12 +277,12 @@ static int step(FmuInstance *fi, double t, double h, char *err, size_t n_err) {
             return AR_OK;
         }
         for (j = 0; j < ns; ++j) y[j] = y1[j];
-        if (V(dof) == 6 && fmu_body6_store(fi, y) != AR_OK) {
+        if (V(attitude_free) != 0 && fmu_body6_store(fi, y) != AR_OK) {
             snprintf(err, n_err, "the 6-DOF state's outputs are not finite; try a smaller step");
             return AR_ENUMERIC;
         }
     }
-    if (V(dof) == 6) return AR_OK;
+    if (V(attitude_free) != 0) return AR_OK;
     V(h) = y[0];
     V(v) = y[1];
     V(x) = y[2]; V(y) = y[3]; V(v_x) = y[4]; V(v_y) = y[5];

@@ -10,8 +10,10 @@
  * velocity output; the mass properties from stage_mass, m_recovery, I_rotor, rotor_height and
  * mass_factor (physics/rigid_body.mass_properties).  fmu_body.c steps them (the same RK4, inputs
  * held, touchdown located by Brent's method, now on the stage base's height).  The initial state
- * (ar_body6_start): the attitude of phi0, theta0, psi0, the base at h0, the velocities of v0, vx0,
- * vy0, no rates; it is set at the first evaluation (the centre of mass needs the input m_recovery).
+ * Before the deployment (the input rotor_deployed off) the stage falls stowed, translation only and
+ * upright (fmu_body.c's dof = 3 model), as the in-process 6-DOF's first phase; the first step with
+ * rotor_deployed on frees the attitude (attitude_free): the 6-DOF state starts from the translation's
+ * (ar_body6_start: the attitude phi0, theta0, psi0, the base at h, its velocities, no body rates).
  * No physics formula here. */
 #include "fmu_core.h"
 #define FMU_MODEL_VRS_ONLY /* the variable table and token are fmu_body.c's */
@@ -42,10 +44,11 @@ int fmu_body6_parameters(FmuInstance *fi, char *err, size_t n_err) {
     return AR_OK;
 }
 
-/* the attitude outputs of an upright stage; dof = 6: the quaternion 0 (the state is set at the
- * first evaluation, fmu_body6_load) */
+/* the attitude outputs of an upright stage, the attitude not yet a state (its quaternion 0 with
+ * dof = 6: set at the deployment, fmu_body6_load) */
 void fmu_body6_initialize(FmuInstance *fi) {
     V(phi) = V(theta_b) = V(psi_b) = V(p) = V(q) = V(r) = V(tilt) = V(max_tilt) = 0.;
+    V(attitude_free) = 0.;
     V(quat0) = V(dof) == 6 ? 0. : 1.;
     V(quat1) = V(quat2) = V(quat3) = 0.;
     V(h_cg) = 0.;
@@ -65,7 +68,7 @@ int fmu_body6_check_inputs(FmuInstance *fi, char *err, size_t n_err) {
             snprintf(err, n_err, "input %s must be finite, got %g", in[k].name, fi->d.v[in[k].vr]);
             return AR_EINPUT;
         }
-    if (!(isfinite(V(I_rotor)) && V(I_rotor) > 0.)) {
+    if ((V(attitude_free) != 0 || V(rotor_deployed) != 0) && !(isfinite(V(I_rotor)) && V(I_rotor) > 0.)) {
         snprintf(err, n_err, "input I_rotor must be > 0 kg.m2 with dof = 6 (connect rotor.I_rotor), got %g",
                  V(I_rotor));
         return AR_EINPUT;
@@ -104,10 +107,12 @@ double fmu_body6_height(FmuInstance *fi, const double *y) {
     return evaluate(fi, y, V(thrust), V(rho), xdot, aux) == AR_OK ? aux[0] : NAN;
 }
 
-/* the state vector from the FMU's variables; the first time, from the parameters (ar_body6_start) */
+/* the state vector from the FMU's variables; the first time (the deployment), from the translation's
+ * state (h the base's height, the centre of mass above it on the axis) and the attitude parameters
+ * phi0, theta0, psi0 (ar_body6_start), no body rates */
 int fmu_body6_load(FmuInstance *fi, double y[FMU_BODY_MAX_NS], char *err, size_t n_err) {
     if (V(quat0) == 0. && V(quat1) == 0. && V(quat2) == 0. && V(quat3) == 0.) {
-        double euler[3], h0 = V(h0), prm[FMU_BODY6_N_PRM], quat[4], h_cg;
+        double euler[3], h0 = V(h), prm[FMU_BODY6_N_PRM], quat[4], h_cg;
         const double *in[3];
         double *out[2];
         euler[0] = V(phi0); euler[1] = V(theta0); euler[2] = V(psi0);
@@ -120,6 +125,7 @@ int fmu_body6_load(FmuInstance *fi, double y[FMU_BODY_MAX_NS], char *err, size_t
         }
         V(quat0) = quat[0]; V(quat1) = quat[1]; V(quat2) = quat[2]; V(quat3) = quat[3];
         V(h_cg) = h_cg;
+        V(p) = V(q) = V(r) = 0.;
     }
     y[0] = V(x); y[1] = V(y); y[2] = V(h_cg); y[3] = V(v_x); y[4] = V(v_y); y[5] = -V(v);
     y[6] = V(quat0); y[7] = V(quat1); y[8] = V(quat2); y[9] = V(quat3);

@@ -266,6 +266,8 @@ class CoSimulation(_state.MasterState):
         t0 = time.perf_counter()
         if fixed_step is not None and not (np.isfinite(fixed_step) and 1e-4 <= fixed_step <= 10.0):
             raise ValueError(f"fixed step must lie in [1e-4, 10] s, got {fixed_step!r}")
+        if fixed_step is None and self.scenario.dof == 6:
+            raise ValueError("the 6-DOF co-simulation runs at a fixed step (fixed_step=...; coupling6.py)")
         if not self._ready:
             if internal_step == "auto":
                 internal_step = None if fixed_step is not None else \

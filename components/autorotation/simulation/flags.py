@@ -99,7 +99,8 @@ def flag_messages(summary: dict) -> list:
         out.append((StalledDescentWarning,
                     "stalled_descent: the blades were still fully stalled at the end of the descent ("
                     + summary["stalled_descent_reason"] + "); the rotor never autorotated properly and the stage "
-                    f"lands at {summary['touchdown_speed_m_s']:.2f} m/s. " + STALL_ADVICE))
+                    + (f"lands at {summary['touchdown_speed_m_s']:.2f} m/s. " if summary.get("touchdown_speed_m_s")
+                       is not None else "did not land (the descent stopped before the ground). ") + STALL_ADVICE))
     return out
 
 

@@ -1,0 +1,81 @@
+"""The descent in six degrees of freedom through the component FMUs (issue 27, item 8): body.fmu's
+``dof = 6`` (generated from physics/six_dof_body.py, the in-process 6-DOF's own steps 6-7) under our
+master (``Scenario(dof=6)``, fmi/coupling6.py), against the translation-only co-simulation and the
+in-process 6-DOF, and the FMI error for a bad ``dof``.  Cheap: one 150 m descent per mode at the
+coupling step 0.05 s, the in-process 6-DOF at rtol 1e-5 to its 15 deg tilt limit."""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from autorotation.fmi.master import simulate_cosim
+from autorotation.physics.wind import WindProfile
+from autorotation.simulation.scenario import Design, Scenario
+from conftest import ERROR
+
+H = 0.05   # the coupling step (s)
+STILL = Scenario(h0_m=150.0)
+WIND = WindProfile(kind="constant", speed_ref_m_s=8.0)
+
+
+@pytest.fixture(scope="module")
+def still_air():
+    return {dof: simulate_cosim(Design(), Scenario(h0_m=STILL.h0_m, dof=dof), fixed_step=H).summary
+            for dof in (3, 6)}
+
+
+def test_six_dof_cosim_in_still_air_lands_as_the_translation_only_one(still_air):
+    """Upright in still air the 6-DOF body has no moment and no body rate: its rates are the
+    translation's (the same gyrostat with F_b = (0, 0, T + D), C = 1), so it lands where and when
+    the dof = 3 body does; the only difference is the rounding of the base's height, h_cg - C_33
+    z_cg, a few ulps of the height (measured: equal to the last bit from 300 m, 1 ulp in 202 s from the
+    SSP's 2500 m): 1e-12 relative."""
+    three, six = still_air[3], still_air[6]
+    assert six["touchdown_time_s"] == pytest.approx(three["touchdown_time_s"], rel=1e-12)
+    assert six["touchdown_speed_m_s"] == pytest.approx(three["touchdown_speed_m_s"], rel=1e-12)
+    assert six["max_tilt_deg"] == 0.0 and six["attitude_diverged"] is False
+    assert "max_tilt_deg" not in three   # the translation-only master reports no attitude
+
+
+def test_six_dof_cosim_in_wind_tilts_like_the_in_process_six_dof():
+    """In a steady 8 m/s wind the deployed stage tilts away (the in-process 6-DOF reaches its 15 deg
+    limit 1.09 s after the deployment): the co-simulation reaches it at the same time to within one
+    coupling step H.  Derivation: the master tests the tilt at the communication points, so it
+    stops up to H after the crossing; the Gauss-Seidel coupling's lag (inputs held over the step, a
+    first-order error) shifts the crossing by O(H) (measured
+    0.013 s at H = 0.05 s, 0.003 s at 0.01 s); rotor.fmu's horizontal-disk loads at the hub's air
+    velocity differ from the tilted disk's by O(tilt^2)."""
+    from autorotation.simulation.six_dof_descent import simulate_six_dof_descent
+
+    sc = Scenario(h0_m=STILL.h0_m, dof=6, wind=WIND)
+    ref = simulate_six_dof_descent(Design(), sc, rtol=1e-5).summary
+    cosim = simulate_cosim(Design(), sc, fixed_step=H).summary
+    assert ref["attitude_diverged"] and cosim["attitude_diverged"]
+    assert cosim["touchdown_time_s"] is None and ref["touchdown_time_s"] is None
+    t_ref = ref["attitude_diverged_time_s"]
+    assert 0.0 <= cosim["attitude_diverged_time_s"] - t_ref <= H
+    # one step past the limit at most: the tilt grows at |q| = 32 deg/s there (in-process)
+    assert 15.0 <= cosim["max_tilt_deg"] < 15.0 + abs(ref["attitude_diverged_q_deg_s"]) * H
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("dof", [4, 0])
+def test_a_bad_dof_is_fmi_error_naming_it(native, fmi, dof):
+    s = native("body", fmi, logging_on=False, dof=dof)
+    s.fmu.enterInitializationMode()
+    assert s.status_of(s.fmu.exitInitializationMode) == ERROR
+    assert s.errors() and f"parameter dof must be 3 or 6, got {dof}" in s.errors()[0], s.messages
+    s.set(dof=6)   # fixed, the instance initialises and steps in 6-DOF
+    s.fmu.exitInitializationMode()
+    s.step(0.1)
+    assert not s.get("attitude_free") and math.isfinite(s.get("h"))   # stowed: translation only
+
+
+def test_the_six_dof_cosim_refuses_what_it_does_not_do():
+    """Adaptive steps and the predictor-corrector coupling do not carry the 6-DOF channels yet."""
+    sc = Scenario(h0_m=STILL.h0_m, dof=6)
+    with pytest.raises(ValueError, match="fixed step"):
+        simulate_cosim(Design(), sc)
+    with pytest.raises(ValueError, match="Gauss-Seidel"):
+        simulate_cosim(Design(), sc, fixed_step=H, coupling="pc")

@@ -126,7 +126,7 @@ CONNECTIONS = [  # (start element, start connector, end element, end connector)
     ("rotor", "deployment_time", "body", "deployment_time"),
 ]
 # descent6.ssp (``--six-dof``): body.fmu with dof = 6 (issue 27, item 8), the channels of
-# autorotation/fmi/coupling6.py: the rotor sees the hub's air velocity and the body's attitude and
+# autorotation/fmi/coupling6.py: the rotor sees the hub's air velocity in hub axes and the body's
 # rates, the body the rotor's hub force and moment, speed and inertia; two more atmosphere instances
 # give the wind at mid-stage (the stage's loads) and at the hub (the rotor's air); rho, mu, g stay
 # those at the stage's base, h (as the in-process 6-DOF)
@@ -139,7 +139,7 @@ CONNECTIONS6 = [_REPLACED.get(c, c) for c in CONNECTIONS] + [
     ("body", "h_hub", "atmosphere_hub", "h"),
     ("atmosphere_hub", "wind_u", "body", "wind_hub_u"),
     ("atmosphere_hub", "wind_v", "body", "wind_hub_v"),
-    *(("body", n, "rotor", n) for n in ("p", "q", "r", "phi", "theta_b", "psi_b")),
+    *(("body", n, "rotor", n) for n in ("p", "q", "r")),   # the rotor's attitude 0: it works in the hub frame
     ("rotor", "H_x", "body", "hub_force_x"),
     ("rotor", "H_y", "body", "hub_force_y"),
     ("rotor", "flap_hub_moment_x", "body", "hub_moment_x"),

@@ -15,6 +15,7 @@ from autorotation.simulation.scenario import Design, Scenario
 from conftest import ERROR
 
 H = 0.05   # the coupling step (s)
+pytestmark = pytest.mark.filterwarnings("ignore::autorotation.simulation.flags.StalledDescentWarning")
 STILL = Scenario(h0_m=150.0)
 WIND = WindProfile(kind="constant", speed_ref_m_s=8.0)
 
@@ -43,9 +44,9 @@ def test_six_dof_cosim_in_wind_tilts_like_the_in_process_six_dof():
     limit 1.09 s after the deployment): the co-simulation reaches it at the same time to within one
     coupling step H.  Derivation: the master tests the tilt at the communication points, so it
     stops up to H after the crossing; the Gauss-Seidel coupling's lag (inputs held over the step, a
-    first-order error) shifts the crossing by O(H) (measured
-    0.013 s at H = 0.05 s, 0.003 s at 0.01 s); rotor.fmu's horizontal-disk loads at the hub's air
-    velocity differ from the tilted disk's by O(tilt^2)."""
+    first-order error) shifts the crossing by O(H) (measured 0.013 s at H = 0.05 s, 0.003 s at
+    0.01 s); rotor.fmu's loads are the unflapped disk's in the hub frame, the in-process spin-up's
+    own (its blades are held rigid until v = 0.2 Omega R, beyond this 1.1 s)."""
     from autorotation.simulation.six_dof_descent import simulate_six_dof_descent
 
     sc = Scenario(h0_m=STILL.h0_m, dof=6, wind=WIND)

@@ -76,7 +76,9 @@ def test_fmi3_model_description_tells_the_truth():
     assert vars_["time"].causality == "independent"
     outs = {u.variable.name: u for u in md.outputs}
     assert outs["h"].dependencies == [] and outs["v"].dependencies == []  # states: no feedthrough
-    assert {d.name for d in outs["a_v"].dependencies} == {"thrust", "rho", "g", "m_recovery"}
+    # with dof = 6 also the in-plane hub force and the stage's wind (body6_spec.SIX_DOF_LOAD_DEPS)
+    assert {d.name for d in outs["a_v"].dependencies} == {"thrust", "rho", "g", "m_recovery", "hub_force_x",
+                                                          "hub_force_y", "wind_u", "wind_v"}
     init = {u.variable.name for u in md.initialUnknowns}
     assert {"h", "v", "a_v", "mass", "weight"} <= init and "touched_down" not in init
     text = zipfile.ZipFile(fmu_path("body", 3)).read("modelDescription.xml").decode()

@@ -6,7 +6,8 @@ Python as the in-process ``Scenario(dof=6)``, generated C ``ar_body6``,
 attitude, body rates, tilt and the hub's air velocity as outputs.
 
 Frames as :mod:`autorotation.physics.rigid_body`: earth x east, y north, h up; body z_b along the
-stage towards the hub; the Z-Y-X Euler angles (phi, theta_b, psi_b) as rotor.fmu's inputs.  With
+stage towards the hub; the Z-Y-X Euler angles (phi, theta_b, psi_b) as rotor.fmu's inputs (which
+descent6.ssp leaves at 0: the body hands the rotor the hub's air velocity in hub axes).  With
 dof = 6 the position x, y and the velocities are the centre of mass's, h is the stage's base
 (touchdown at h = 0), v = -v_h the centre of mass's descent speed, and the rotor's thrust (the
 input ``thrust``, held over the step with the issue-30 corrections as in dof = 3) acts along z_b.
@@ -53,8 +54,8 @@ def body6_variables() -> list[Var]:
                                   "wind_u, wind_v are then the wind at mid-stage (an atmosphere at h_mid) [m/s]",
            "m/s"),
         _i("wind_hub_v", 61, 0.0, "dof = 6: wind towards north at the hub [m/s]", "m/s"),
-        _o("phi", 62, 0.0, "roll angle of the Z-Y-X attitude (connect rotor.phi; 0 with dof = 3) [rad]", "rad"),
-        _o("theta_b", 63, 0.0, "pitch angle (connect rotor.theta_b) [rad]", "rad"),
+        _o("phi", 62, 0.0, "roll angle of the Z-Y-X attitude (0 with dof = 3) [rad]", "rad"),
+        _o("theta_b", 63, 0.0, "pitch angle [rad]", "rad"),
         _o("psi_b", 64, 0.0, "yaw angle (connect rotor.psi_b) [rad]", "rad"),
         _o("p", 65, 0.0, "body roll rate about x_b (state; connect rotor.p) [rad/s]", "rad/s"),
         _o("q", 66, 0.0, "body pitch rate about y_b (state; connect rotor.q) [rad/s]", "rad/s"),
@@ -63,8 +64,9 @@ def body6_variables() -> list[Var]:
         _o("max_tilt", 69, 0.0, "largest tilt so far, over the RK4 substeps (state) [rad]", "rad"),
         _o("h_hub", 70, 3000.0 + STAGE_LENGTH_M, "height of the hub (dof = 3: h + rotor_height) [m]", "m"),
         _o("h_mid", 71, 3000.0 + 0.5 * STAGE_LENGTH_M, "height of the stage's mid-length [m]", "m"),
-        _o("hub_air_up", 72, 0.0, "upward air velocity relative to the hub, earth axes (connect rotor.V_c; dof = "
-                                  "3: v; with dof = 6 air_velocity_x/y are the hub's, omega_b x r_hub included) "
+        _o("hub_air_up", 72, 0.0, "air velocity relative to the hub along the shaft z_b (connect rotor.V_c; dof "
+                                  "= 3: v; with dof = 6 air_velocity_x/y are the hub's along x_b, y_b, omega_b x "
+                                  "r_hub included: rotor.fmu then works in the hub frame, its attitude inputs 0) "
                                   "[m/s]", "m/s", deps=HUB_AIR_DEPS),
         *[_o(f"quat{k}", 73 + k, 1.0 if k == 0 else 0.0, f"attitude quaternion component q{k}, body to earth "
                                                           "(state) [1]") for k in range(4)],

@@ -3,7 +3,8 @@
 
     atmosphere(h_mid), atmosphere(h_hub)  -> body.wind_u/v (mid-stage), body.wind_hub_u/v (hub)
     body (feedthrough at t)  -> rotor.V_c = hub_air_up, V_h_x/y = air_velocity_x/y (the hub's air
-                                velocity, earth axes), rotor.p, q, r, phi, theta_b, psi_b
+                                velocity in hub axes), rotor.p, q, r (its phi, theta_b, psi_b
+                                stay 0: the rotor works in the hub frame)
     rotor (after its step)   -> body.hub_force_x/y, hub_moment_x/y = flap_hub_moment_x/y, omega,
                                 I_rotor, rotor_deployed, deployment_time (the body's attitude
                                 is a state from the deployment on); the thrust along z_b
@@ -11,18 +12,20 @@
 
 The winds at the hub and mid-stage are the atmosphere's outputs at those heights, read as direct
 feedthrough without a step (as :meth:`~.coupling.Coupling.wind_at`); rho, mu, g stay those at the
-stage's base (h), as in the in-process 6-DOF.  ``rotor.flapped_loads`` off (today's rotor.fmu): the
-rotor's loads are the horizontal disk's, its H_x, H_y (earth axes) go to the body as the in-plane
-hub force (exact upright, a small-tilt approximation otherwise); the flap moment is the flapping's.
+stage's base (h), as in the in-process 6-DOF.  Given the hub-frame air velocity, rotor.fmu's loads are
+the unflapped disk's on the shaft (the in-process spin-up's ``flap="rigid"`` loads): its thrust acts
+along z_b, its H_x, H_y along x_b, y_b; the flap hub moment is the quasi-steady flapping's.  Not yet:
+the loads of the flapped blades (the tip-path plane's tilt in the thrust and H).
 """
 from __future__ import annotations
 
-BODY_ATTITUDE = ("p", "q", "r", "phi", "theta_b", "psi_b")          # body -> rotor, same names
+BODY_ATTITUDE = ("p", "q", "r")                                     # body -> rotor, same names
 BODY_HUB_AIR = ("hub_air_up", "air_velocity_x", "air_velocity_y")   # body -> rotor V_c, V_h_x, V_h_y
 ROTOR_LOADS = ("H_x", "H_y", "flap_hub_moment_x", "flap_hub_moment_y", "omega", "I_rotor", "deployment_time")
 BODY_LOADS = ("hub_force_x", "hub_force_y", "hub_moment_x", "hub_moment_y", "omega", "I_rotor", "deployment_time")
 BODY_HEIGHTS = ("h_mid", "h_hub")
 BODY_STATE = ("tilt", "max_tilt", "phi", "theta_b", "psi_b", "p", "q", "r")
+ROTOR_ATTITUDE = ("phi", "theta_b", "psi_b")   # left at 0: the rotor works in the hub frame
 
 
 class SixDofChannels:

@@ -18,15 +18,16 @@ the heights :func:`~autorotation.physics.rigid_body.heights`, the hub's air velo
 
 ``aux``: the heights of the stage's base, hub and mid-stage (m), the tilt of z_b from the vertical
 and the Z-Y-X Euler angles (rad, :func:`~autorotation.physics.rigid_body.quat_to_euler`), the air
-velocity relative to the hub in earth axes C (C^T (wind_hub - v_e) - omega_b x r_hub) (m/s east,
-north, up: what rotor.fmu's V_h_x, V_h_y, V_c take), the stage's aerodynamic force (N, body axes),
+velocity relative to the hub in hub (body) axes, C^T (wind_hub - v_e) - omega_b x r_hub (m/s; core's
+step 1: what rotor.fmu's V_h_x, V_h_y, V_c take, its attitude inputs then 0: the rotor in the hub
+frame), the stage's aerodynamic force (N, body axes),
 the total mass (kg) and the centre of mass above the base (m).
 """
 from __future__ import annotations
 
 from ..physics.backend import CASADI
 from ..physics.body import cylinder_normal_cd, stage_drag_area
-from ..physics.rigid_body import (cross, heights, mass_properties, mat_t_vec, mat_vec, quat_from_euler, quat_to_euler,
+from ..physics.rigid_body import (cross, heights, mass_properties, mat_t_vec, quat_from_euler, quat_to_euler,
                                   quat_to_matrix, tilt_rad)
 from ..physics.six_dof_body import body_rates
 
@@ -73,7 +74,7 @@ def functions():
     C = quat_to_matrix(*quat)
     wxr = cross(w_b, list(r_hub))
     air_b = mat_t_vec(C, [wind[2] - v_e[0], wind[3] - v_e[1], -v_e[2]])
-    air_hub = mat_vec(C, [air_b[i] - wxr[i] for i in range(3)])
+    air_hub = [air_b[i] - wxr[i] for i in range(3)]
     aux = [*heights(s, mp.cg_above_base_m, mp.hub_above_cg_m, L), tilt_rad(*quat, xp=CASADI),
            *quat_to_euler(*quat, xp=CASADI), *air_hub, *F_s, mp.mass_kg, mp.cg_above_base_m]
     ins = [s_in, hub_in, omega, rho, g, wind_in, prm_in]

@@ -22,7 +22,9 @@
  * derivatives and evaluation point and to the atmosphere's drho_dh / h_evaluated, the body holds
  * what ours gives it, to first order in the corrections, the deployment included (the rotor's first
  * output after deploying carries its rates at omega0).  At the defaults (all derivatives 0) the held
- * values are the inputs bit for bit. */
+ * values are the inputs bit for bit.
+ * Issue 27, six degrees of freedom (parameter dof = 6, fmu_body6.c): the same RK4 and touchdown over
+ * the rigid body's 13 states from the deployment on; dof = 3 (the default) is the above bit for bit. */
 #include "fmu_core.h"
 #include "fmu_model.h"
 #include "fmu_body.h"
@@ -86,7 +88,9 @@ static int check_inputs(FmuInstance *fi, char *err, size_t n_err) {
         {VR_rotor_force_y, "rotor_force_y"}, {VR_thrust_rate, "thrust_rate"}, {VR_thrust_time, "thrust_time"},
         {VR_drho_dh, "drho_dh"}, {VR_rho_height, "rho_height"}, {VR_dthrust_dV_c, "dthrust_dV_c"},
         {VR_thrust_V_c, "thrust_V_c"}, {VR_dthrust_dh, "dthrust_dh"}, {VR_thrust_h, "thrust_h"},
-        {VR_deployment_time, "deployment_time"}};
+        {VR_deployment_time, "deployment_time"}, {VR_hub_force_x, "hub_force_x"}, {VR_hub_force_y, "hub_force_y"},
+        {VR_hub_moment_x, "hub_moment_x"}, {VR_hub_moment_y, "hub_moment_y"}, {VR_omega, "omega"},
+        {VR_wind_hub_u, "wind_hub_u"}, {VR_wind_hub_v, "wind_hub_v"}};
     size_t k;
     for (k = 0; k < sizeof in / sizeof in[0]; ++k)
         if (!isfinite(fi->d.v[in[k].vr])) {

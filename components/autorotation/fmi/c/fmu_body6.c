@@ -57,17 +57,8 @@ void fmu_body6_initialize(FmuInstance *fi) {
     V(h_mid) = V(h) + 0.5 * V(stage_length);
 }
 
+/* the 6-DOF inputs beyond fmu_body.c's finite checks (which cover the hub loads, omega, the hub wind) */
 int fmu_body6_check_inputs(FmuInstance *fi, char *err, size_t n_err) {
-    static const struct { unsigned vr; const char *name; } in[] = {
-        {VR_hub_force_x, "hub_force_x"}, {VR_hub_force_y, "hub_force_y"}, {VR_hub_moment_x, "hub_moment_x"},
-        {VR_hub_moment_y, "hub_moment_y"}, {VR_omega, "omega"}, {VR_wind_hub_u, "wind_hub_u"},
-        {VR_wind_hub_v, "wind_hub_v"}};
-    size_t k;
-    for (k = 0; k < sizeof in / sizeof in[0]; ++k)
-        if (!isfinite(fi->d.v[in[k].vr])) {
-            snprintf(err, n_err, "input %s must be finite, got %g", in[k].name, fi->d.v[in[k].vr]);
-            return AR_EINPUT;
-        }
     if ((V(attitude_free) != 0 || V(rotor_deployed) != 0) && !(isfinite(V(I_rotor)) && V(I_rotor) > 0.)) {
         snprintf(err, n_err, "input I_rotor must be > 0 kg.m2 with dof = 6 (connect rotor.I_rotor), got %g",
                  V(I_rotor));

@@ -31,7 +31,8 @@ DESCRIPTIONS = {
     "rotor": "BET rotor of the autorotation core (autorotation.physics.rotor) with its spin dynamics "
              "d omega/dt = Q / I_rotor integrated over each communication step",
     "body": "Rocket stage of the autorotation core (autorotation.physics.body) in vertical flight: "
-            "h, v integrated under rotor thrust, stage drag and gravity, touchdown held",
+            "h, v integrated under rotor thrust, stage drag and gravity, touchdown held; with dof = 6 the "
+            "rigid stage and rotor in six degrees of freedom (autorotation.physics.six_dof_body)",
     "descent": "Autorotative descent of a sounding-rocket stage, axial or in a horizontal wind, in C without "
                "Python: the compiled descent of the autorotation core (ar_descent.c: Dormand-Prince 5(4) / "
                "ROS34PW2 over the generated model, deployment, flare and touchdown located exactly) run at "

@@ -80,3 +80,29 @@ def test_the_six_dof_cosim_refuses_what_it_does_not_do():
         simulate_cosim(Design(), sc)
     with pytest.raises(ValueError, match="Gauss-Seidel"):
         simulate_cosim(Design(), sc, fixed_step=H, coupling="pc")
+
+
+def test_descent6_ssp_is_up_to_date_and_wires_the_six_dof_body():
+    """fmus/descent6.ssp is build_ssp.py --six-dof's output from fmus/ (byte for byte), binds
+    body.dof = 6 and carries every 6-DOF channel (CONNECTIONS6), beside an unchanged descent.ssp."""
+    import sys
+    import zipfile
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    sys.path.insert(0, str(root / "build_tools"))
+    import build_ssp
+
+    ssp = root / "fmus" / "descent6.ssp"
+    assert ssp.is_file(), "run build_tools/build_ssp.py --six-dof"
+    stale = "fmus/descent6.ssp is stale: build_tools/build_ssp.py --six-dof"
+    with zipfile.ZipFile(ssp) as z:   # its SSD and FMUs as build_ssp would write them (no re-zip: cheap)
+        assert z.read("SystemStructure.ssd") == build_ssp.build_ssd(root / "fmus", six_dof=True), stale
+        for c in build_ssp.COMPONENTS:
+            assert z.read(f"resources/{c}.fmu") == (root / "fmus" / f"{c}.fmu").read_bytes(), stale
+        ssd = z.read("SystemStructure.ssd").decode()
+    assert '<ssv:Parameter name="dof">\n                    <ssv:Integer value="6" />' in ssd
+    for a, ao, b, bi in build_ssp.CONNECTIONS6:
+        assert f'startElement="{a}" startConnector="{ao}" endElement="{b}" endConnector="{bi}"' in ssd
+    assert ('body', 'hub_air_up', 'rotor', 'V_c') in build_ssp.CONNECTIONS6
+    assert ('body', 'v', 'rotor', 'V_c') in build_ssp.CONNECTIONS   # descent.ssp's wiring kept

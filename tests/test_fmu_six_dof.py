@@ -106,3 +106,31 @@ def test_descent6_ssp_is_up_to_date_and_wires_the_six_dof_body():
         assert f'startElement="{a}" startConnector="{ao}" endElement="{b}" endConnector="{bi}"' in ssd
     assert ('body', 'hub_air_up', 'rotor', 'V_c') in build_ssp.CONNECTIONS6
     assert ('body', 'v', 'rotor', 'V_c') in build_ssp.CONNECTIONS   # descent.ssp's wiring kept
+
+
+def test_rotor_flapped_loads_are_the_in_process_six_dofs(native):
+    """rotor.fmu with flapped_loads: thrust, torque and H of the flapped blades (generated from
+    flapping.flapped_blade_loads, quasi-steady flap; rigid blades while V_c > 0.2 omega R) are
+    SixDofModel.core's step 4 at the same hub-frame air velocity, rates, omega and v_i, to round-off
+    (1e-12 relative, 1e-12 N absolute: the generated C's and numpy's operation order), and differ
+    from the rigid disk's once the blades flap (the feature is there)."""
+    from autorotation.simulation.six_dof import SixDofModel
+    from autorotation.simulation.six_dof_descent import SPIN_UP_INFLOW_RATIO
+
+    omega = 90.0
+    fmu, disk = (native("rotor", 2, flapped_loads=f, t_deploy=0.0, omega0=omega).init() for f in (True, False))
+    m = SixDofModel(Design(), Scenario())
+    z = m.r_hub[2]   # core subtracts omega_b x r_hub from the hub's air: add it to the wind
+    names = ("thrust", "torque", "H_x", "H_y")
+    for V_c, V_h_x, p, q in ((10.0, 3.0, 0.0, 0.0), (12.0, -5.0, 0.05, -0.1), (40.0, 4.0, 0.0, 0.0)):
+        for r in (fmu, disk):
+            r.set(V_c=V_c, V_h_x=V_h_x, rho=1.0, mu=1.7e-5, weight=215.0, p=p, q=q)
+        got = dict(zip(names + ("v_i",), fmu.get(*names, "v_i")))
+        s = [0.0, 0.0, 100.0, -V_h_x, 0.0, -V_c, 1.0, 0.0, 0.0, 0.0, p, q, 0.0, omega]
+        rigid = V_c > SPIN_UP_INFLOW_RATIO * omega * Design().radius_m
+        _, _, ref = m.core(s, got["v_i"], 1.0, 1.7e-5, 9.80665, (q * z, -p * z), (q * z, -p * z),
+                           flap="rigid" if rigid else "quasi-steady")
+        for k in names:
+            assert got[k] == pytest.approx(float(ref[k]), rel=1e-12, abs=1e-12), (k, V_c)
+        if not rigid:
+            assert abs(got["thrust"] - disk.get("thrust")) > 1e-6 * got["thrust"]

@@ -87,7 +87,8 @@ def parameter_values(design: Design, scenario: Scenario, variables: dict, intern
         ("body", ("stage_diameter", "diameter"), float(st.diameter_m), False, None),
     ]
     if sc.dof == 6:  # six degrees of freedom (issue 27): required (a body.fmu without them fails loudly)
-        table += [("body", ("dof",), 6, True, None), ("body", ("rotor_height",), float(sc.rotor_height_m), True, None)]
+        table += [("body", ("dof",), 6, True, None), ("body", ("rotor_height",), float(sc.rotor_height_m), True, None),
+                  ("rotor", ("flapped_loads",), True, True, None)]
     if sc.horizontal:  # the wind and the horizontal channels (issue 20): required, never silently dropped
         table += horizontal_parameters(sc)
     if internal_step is not None:

@@ -50,6 +50,16 @@ def flap_variables(loads: tuple) -> list[Var]:
                                                       "e S_b) omega p [N.m]", "N.m", deps=flap),
         output_variable("tpp_tilt", 90, 0.0, "tilt of the tip-path plane's normal from the shaft, "
                                              "atan(sqrt(beta_1c^2 + beta_1s^2)) [rad]", "rad", deps=flap),
+        # issue 27 item 8: the flapped blades' loads (six degrees of freedom)
+        parameter("flapped_loads", 91, "Boolean", False, "thrust, torque, H_x, H_y and hub_moment_x/y from the "
+                                                         "flapped blades (flapping.flapped_blade_loads over n_psi "
+                                                         "azimuths in the hub frame, SixDofModel.core's step 4; "
+                                                         "blades rigid while V_c > 0.2 omega R, as the in-process "
+                                                         "spin-up); false: the rigid disk's, as released [1]"),
+        *(output_variable(f"hub_force_{k}", 92 + i, 0.0, f"the rotor's force on the hub along {k}_b, body (hub) "
+                                                         "axes: (H_x, H_y, thrust) when the air velocity inputs "
+                                                         "are in hub axes (descent6.ssp) [N]", "N", deps=flap)
+          for i, k in enumerate("xyz")),
     ]
 
 
@@ -60,8 +70,10 @@ def flap_constants() -> dict:
     from ..physics.polars import packaged_polar
     from ..simulation.six_dof import polar_lift_slope
 
+    from ..simulation.six_dof_descent import SPIN_UP_INFLOW_RATIO
+
     out = {"PRECONE_LIMIT_RAD": PRECONE_LIMIT_RAD, "DELTA3_LIMIT_RAD": DELTA3_LIMIT_RAD,
-           "HINGE_OFFSET_MAX_FRACTION": HINGE_OFFSET_MAX_FRACTION}
+           "HINGE_OFFSET_MAX_FRACTION": HINGE_OFFSET_MAX_FRACTION, "SPIN_UP_INFLOW_RATIO": SPIN_UP_INFLOW_RATIO}
     for i, name in enumerate(AIRFOIL_TABLES):
         out[f"LIFT_SLOPE_{i}"] = polar_lift_slope(packaged_polar(name))
     return out

@@ -187,7 +187,7 @@ def write_kernel(directory, polar=None) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     builder = KernelBuilder(polar)
     # the physics, the equations of motion, the rotor FMU's flapping, body.fmu's 6-DOF rates
-    functions = (builder.functions() + eom_expressions.functions() + flap_expressions.functions()
+    functions = (builder.functions() + eom_expressions.functions() + flap_expressions.functions(builder)
                  + body6_expressions.functions())
     cg = ca.CodeGenerator("ar_generated.c", {"with_header": True, "with_export": False,
                                               "casadi_real": "double", "casadi_int": "long long int"})

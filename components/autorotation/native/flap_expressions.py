@@ -16,6 +16,13 @@ flap moment, is exactly 0).
                                 chord m, N_b, x (MAX_SECTIONS, m), dx (MAX_SECTIONS, m), hub (e m,
                                 K_beta N m/rad, beta_p rad, tan delta_3), I_b, S_b) ->
                                 (beta_0, beta_1c, beta_1s rad, M_x, M_y N m body axes, tilt rad)
+``ar_flap_azimuth``             (c = cos psi, sn = sin psi, beta (3 rad), the same air, attitude,
+                                rates, v_i, Omega, theta, rho, mu Pa s, chord, N_b, x, dx, hub,
+                                tip weights (MAX_SECTIONS, 0 for the unused), polar (polar.bin's
+                                layout)) -> (hub force x, y, z N, torque N m, BET moment x, y N m) of
+                                :func:`~autorotation.physics.flapping.flapped_blade_loads` at psi
+                                (quasi-steady: the flap rates 0), whose azimuth mean rotor.fmu's
+                                ``flapped_loads`` takes, as :meth:`SixDofModel.core`'s step 4
 
 The hub frame is the body frame (shaft along z_b): the earth-axes air velocity a becomes
 w = C^T a (C body to earth of the quaternion of the Euler angles) and the flapping sees
@@ -25,8 +32,8 @@ flap equation (flapping.py eq. 1).
 from __future__ import annotations
 
 from ..physics.backend import CASADI
-from ..physics.flapping import (blade_flap_properties, blade_mass_distribution, hub_moment, quasi_steady_flapping,
-                                tpp_tilt)
+from ..physics.flapping import (blade_flap_properties, blade_mass_distribution, flapped_blade_loads, hub_moment,
+                                quasi_steady_flapping, tpp_tilt)
 from ..physics.rigid_body import mat_t_vec, quat_from_euler, quat_to_matrix
 from ..physics.rotor import MAX_SECTIONS
 from ..physics.structure import MASS_MODELS
@@ -34,10 +41,39 @@ from ..physics.structure import MASS_MODELS
 FLAP_OUTPUTS = ("beta_0", "beta_1c", "beta_1s", "hub_moment_x", "hub_moment_y", "tpp_tilt")
 
 
-def functions():
-    """The casadi Functions of the module docstring, in a fixed order."""
-    import casadi as ca
+def _hub_frame(ca, air, att, hub_in):
+    """The air velocity relative to the hub in hub axes, w = C^T a (C of the Z-Y-X attitude), and the
+    hub parameters as a HubFlap-like namespace."""
     from types import SimpleNamespace
+
+    h = ca.vertsplit(hub_in)
+    hub = SimpleNamespace(hinge_offset_m=h[0], flap_spring_N_m_rad=h[1], precone_rad=h[2], tan_delta3=h[3])
+    C = quat_to_matrix(*quat_from_euler(*ca.vertsplit(att), xp=ca))
+    return mat_t_vec(C, ca.vertsplit(air)), hub
+
+
+def azimuth_function(builder):
+    """``ar_flap_azimuth`` (module docstring) on ``builder``'s polar (a KernelBuilder)."""
+    import casadi as ca
+
+    sym = ca.MX.sym
+    c, sn, beta, air, att, rates = sym("c"), sym("sn"), sym("beta", 3), sym("air", 3), sym("attitude", 3), sym("rates", 3)
+    scal = [sym(k) for k in ("v_i", "omega", "theta", "rho", "mu", "chord", "nb")]
+    v_i, omega, theta, rho, mu, chord, n_b = scal
+    x, dx, hub_in, tw = sym("x", MAX_SECTIONS), sym("dx", MAX_SECTIONS), sym("hub", 4), sym("tw", MAX_SECTIONS)
+    data = sym("polar", builder.polar_size)
+    w, hub = _hub_frame(ca, air, att, hub_in)
+    loads = flapped_blade_loads(c, sn, ca.vertsplit(beta), (0.0, 0.0, 0.0), w, v_i, ca.vertsplit(rates), omega, rho,
+                                mu, theta, n_b, chord, x, dx, hub, builder.polar_fn(data), CASADI, tw)
+    ins = [c, sn, beta, air, att, rates, *scal, x, dx, hub_in, tw, data]
+    return ca.Function("ar_flap_azimuth", ins, [ca.vertcat(*loads)], [str(v.name()) for v in ins], ["loads"],
+                       {"cse": True})
+
+
+def functions(builder=None):
+    """The casadi Functions of the module docstring, in a fixed order (``ar_flap_azimuth`` with a
+    KernelBuilder ``builder``)."""
+    import casadi as ca
 
     sym = ca.MX.sym
     fns = []
@@ -51,10 +87,7 @@ def functions():
     scal = [sym(k) for k in ("v_i", "omega", "theta", "rho", "lift_slope", "chord", "nb")]
     v_i, omega, theta, rho, a, chord, n_b = scal
     x, dx, hub_in, I_b, S_b = sym("x", MAX_SECTIONS), sym("dx", MAX_SECTIONS), sym("hub", 4), sym("I_b"), sym("S_b")
-    h = ca.vertsplit(hub_in)
-    hub = SimpleNamespace(hinge_offset_m=h[0], flap_spring_N_m_rad=h[1], precone_rad=h[2], tan_delta3=h[3])
-    C = quat_to_matrix(*quat_from_euler(*ca.vertsplit(att), xp=ca))
-    w = mat_t_vec(C, ca.vertsplit(air))
+    w, hub = _hub_frame(ca, air, att, hub_in)
     p, q, _ = ca.vertsplit(rates)
     b0, b1c, b1s = quasi_steady_flapping(w[2] - v_i, w[0], w[1], omega, p, q, theta, rho, a, chord, x, dx, hub,
                                          I_b, S_b, CASADI)
@@ -62,4 +95,4 @@ def functions():
     out = ca.vertcat(b0, b1c, b1s, M[0], M[1], tpp_tilt(b1c, b1s, CASADI))
     ins = [air, att, rates, *scal, x, dx, hub_in, I_b, S_b]
     fns.append(ca.Function("ar_flap", ins, [out], [str(v.name()) for v in ins], ["flap"], {"cse": True}))
-    return fns
+    return fns + ([azimuth_function(builder)] if builder is not None else [])

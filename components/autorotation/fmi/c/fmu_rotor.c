@@ -140,6 +140,11 @@ static int parameters(FmuInstance *fi, char *err, size_t n_err) {
         }
     }
     if (fmu_rotor_flap_parameters(fi, err, n_err) != AR_OK) return AR_EINPUT;
+    if (V(flapped_loads) != 0 && V(dynamic_inflow) != 0) {
+        snprintf(err, n_err, "parameter flapped_loads needs dynamic_inflow off (the flapped loads take the "
+                 "quasi-steady inflow)");
+        return AR_EINPUT;
+    }
     fi->model_index = model;
     if (!isfinite(V(omega0))) { snprintf(err, n_err, "parameter omega0 must be finite, got %g", V(omega0)); return AR_EINPUT; }
     if (!isfinite(V(t_deploy))) { snprintf(err, n_err, "parameter t_deploy must be finite, got %g", V(t_deploy)); return AR_EINPUT; }
@@ -227,7 +232,10 @@ static int oblique_outputs(FmuInstance *fi, char *err, size_t n_err) {
     return AR_OK;
 }
 
-static int loads(FmuInstance *fi, char *err, size_t n_err) {
+static int eom_rates(FmuInstance *fi, double Q, double vi_lag_rate, double *domega, double *dvi);
+
+/* the rigid disk's loads (the released rotor) */
+static int disk_loads(FmuInstance *fi, char *err, size_t n_err) {
     ArRotorOut o;
     if (check_inputs(fi, err, n_err) != AR_OK) return AR_EINPUT;
     V(H_x) = V(H_y) = V(advance_ratio) = V(rolling_moment) = V(hub_moment_x) = V(hub_moment_y) = 0.;
@@ -253,6 +261,24 @@ static int loads(FmuInstance *fi, char *err, size_t n_err) {
     return AR_OK;
 }
 
+/* the loads: the disk's, with flapped_loads those of the flapped blades (fmu_rotor_flap.c) instead */
+static int loads(FmuInstance *fi, char *err, size_t n_err) {
+    double L[6];
+    int status = disk_loads(fi, err, n_err);
+    if (status == AR_OK && V(flapped_loads) != 0 && (V(rotor_deployed) != 0 || V(deployed) != 0) && V(landed) == 0) {
+        if ((status = fmu_rotor_flapped_loads(fi, V(omega), V(v_i), V(V_c), air_density(fi), L, err, n_err)) != AR_OK)
+            return status;
+        V(H_x) = L[0]; V(H_y) = L[1]; V(thrust) = L[2]; V(torque) = L[3];
+        V(hub_moment_x) = L[4]; V(hub_moment_y) = L[5];
+        if (eom_rates(fi, L[3], 0., &V(domega_dt), NULL) != AR_OK) {
+            snprintf(err, n_err, "the flapped rotor's d omega/dt is not finite at omega = %g rad/s", V(omega));
+            return AR_ENUMERIC;
+        }
+    }
+    V(hub_force_x) = V(H_x); V(hub_force_y) = V(H_y); V(hub_force_z) = V(thrust);
+    return status;
+}
+
 static int dynamic_rates(FmuInstance *fi, double omega, double v_i, double *domega, double *dvi,
                          char *err, size_t n_err);
 
@@ -265,6 +291,7 @@ static int thrust_at(FmuInstance *fi, double omega, double v_i, double V_c, doub
         status = ar_rotor_oblique(&fi->tables, &fi->work, &fi->rotor, (int)V(n_psi), gradient(fi), V_c,
                                   edgewise(fi), omega, V(theta), rho, V(mu), V(weight), rotor_height(fi), &ob);
         *thrust = ob.thrust;
+        v_i = ob.v_i;
     } else {
         ArRotorOut o;
         status = V(dynamic_inflow) != 0 ?
@@ -272,6 +299,13 @@ static int thrust_at(FmuInstance *fi, double omega, double v_i, double V_c, doub
             ar_rotor_performance(&fi->tables, &fi->work, &fi->rotor, V_c, omega, V(theta), rho, V(mu), V(weight),
                                  rotor_height(fi), &o);
         *thrust = o.thrust;
+        v_i = o.v_i;
+    }
+    if (status == AR_OK && V(flapped_loads) != 0) { /* the flapped blades' thrust at that v_i */
+        double L[6];
+        char err[200];
+        status = fmu_rotor_flapped_loads(fi, omega, v_i, V_c, rho, L, err, sizeof err);
+        *thrust = L[2];
     }
     return status == AR_OK && isfinite(*thrust) ? AR_OK : AR_ENUMERIC;
 }
@@ -324,6 +358,15 @@ static int eom_rates(FmuInstance *fi, double Q, double vi_lag_rate, double *dome
     return isfinite(r[2]) && isfinite(r[3]) ? AR_OK : AR_ENUMERIC;
 }
 
+/* with flapped_loads, *Q becomes the flapped blades' torque at (omega, v_i) */
+static int flapped_torque(FmuInstance *fi, double omega, double v_i, double *Q, char *err, size_t n_err) {
+    double L[6];
+    if (V(flapped_loads) == 0) return AR_OK;
+    if (fmu_rotor_flapped_loads(fi, omega, v_i, V(V_c), air_density(fi), L, err, n_err) != AR_OK) return AR_ENUMERIC;
+    *Q = L[3];
+    return AR_OK;
+}
+
 static int domega(FmuInstance *fi, double omega, double *rate, char *err, size_t n_err) {
     ArRotorOut o;
     if (!isfinite(omega)) {
@@ -336,6 +379,7 @@ static int domega(FmuInstance *fi, double omega, double *rate, char *err, size_t
         if (ar_rotor_oblique_forces_from(&fi->tables, &fi->work, &fi->rotor, (int)V(n_psi), gradient(fi), V(V_c),
                                          edgewise(fi), omega, V(theta), air_density(fi), V(mu), V(weight), rotor_height(fi),
                                          NULL, &ob) != AR_OK ||
+            flapped_torque(fi, omega, ob.v_i, &ob.torque, err, n_err) != AR_OK ||
             eom_rates(fi, ob.torque, 0., rate, NULL) != AR_OK) {
             snprintf(err, n_err, "the oblique rotor model has no finite solution at omega = %g rad/s; try a "
                      "smaller step", omega);
@@ -344,7 +388,9 @@ static int domega(FmuInstance *fi, double omega, double *rate, char *err, size_t
         return AR_OK;
     }
     if (ar_rotor_performance(&fi->tables, &fi->work, &fi->rotor, V(V_c), omega, V(theta), air_density(fi), V(mu),
-                             V(weight), rotor_height(fi), &o) != AR_OK || eom_rates(fi, o.torque, 0., rate, NULL) != AR_OK) {
+                             V(weight), rotor_height(fi), &o) != AR_OK ||
+        flapped_torque(fi, omega, o.v_i, &o.torque, err, n_err) != AR_OK ||
+        eom_rates(fi, o.torque, 0., rate, NULL) != AR_OK) {
         snprintf(err, n_err, "the rotor model has no finite solution at omega = %g rad/s; try a smaller step",
                  omega);
         return AR_ENUMERIC;

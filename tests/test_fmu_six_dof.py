@@ -28,10 +28,11 @@ def still_air():
 
 def test_six_dof_cosim_in_still_air_lands_as_the_translation_only_one(still_air):
     """Upright in still air the 6-DOF body has no moment and no body rate: its rates are the
-    translation's (the same gyrostat with F_b = (0, 0, T + D), C = 1), so it lands where and when
-    the dof = 3 body does; the only difference is the rounding of the base's height, h_cg - C_33
-    z_cg, a few ulps of the height (measured: equal to the last bit from 300 m, 1 ulp in 202 s from the
-    SSP's 2500 m): 1e-12 relative."""
+    translation's (the same gyrostat with F_b = (0, 0, T + D), C = 1), and rotor.fmu's flapped loads
+    are the disk's (no radial flow; the in-plane loads of each azimuth pair psi, psi + pi cancel
+    exactly), so it lands where and when the dof = 3 body does; the differences are round-off: the
+    base's height h_cg - C_33 z_cg and the azimuth mean of the thrust (measured: equal to the last
+    bit from 150 m, 6e-16 relative in 202 s from the SSP's 2500 m): 1e-12 relative."""
     three, six = still_air[3], still_air[6]
     assert six["touchdown_time_s"] == pytest.approx(three["touchdown_time_s"], rel=1e-12)
     assert six["touchdown_speed_m_s"] == pytest.approx(three["touchdown_speed_m_s"], rel=1e-12)
@@ -45,8 +46,8 @@ def test_six_dof_cosim_in_wind_tilts_like_the_in_process_six_dof():
     coupling step H.  Derivation: the master tests the tilt at the communication points, so it
     stops up to H after the crossing; the Gauss-Seidel coupling's lag (inputs held over the step, a
     first-order error) shifts the crossing by O(H) (measured 0.013 s at H = 0.05 s, 0.003 s at
-    0.01 s); rotor.fmu's loads are the unflapped disk's in the hub frame, the in-process spin-up's
-    own (its blades are held rigid until v = 0.2 Omega R, beyond this 1.1 s)."""
+    0.01 s); rotor.fmu's flapped loads hold the blades rigid while V_c > 0.2 omega R, as the
+    in-process spin-up does (all of this 1.1 s)."""
     from autorotation.simulation.six_dof_descent import simulate_six_dof_descent
 
     sc = Scenario(h0_m=STILL.h0_m, dof=6, wind=WIND)

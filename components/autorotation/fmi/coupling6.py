@@ -12,10 +12,10 @@
 
 The winds at the hub and mid-stage are the atmosphere's outputs at those heights, read as direct
 feedthrough without a step (as :meth:`~.coupling.Coupling.wind_at`); rho, mu, g stay those at the
-stage's base (h), as in the in-process 6-DOF.  Given the hub-frame air velocity, rotor.fmu's loads are
-the unflapped disk's on the shaft (the in-process spin-up's ``flap="rigid"`` loads): its thrust acts
-along z_b, its H_x, H_y along x_b, y_b; the flap hub moment is the quasi-steady flapping's.  Not yet:
-the loads of the flapped blades (the tip-path plane's tilt in the thrust and H).
+stage's base (h), as in the in-process 6-DOF.  Given the hub-frame air velocity, rotor.fmu works in
+the hub frame: its thrust acts along z_b, its H_x, H_y along x_b, y_b; with ``flapped_loads`` (bound
+for ``Scenario(dof=6)``, fmu_set.py) they are the flapped blades' (SixDofModel.core's step 4, rigid
+blades while V_c > 0.2 omega R), the flap hub moment the quasi-steady flapping's.
 """
 from __future__ import annotations
 

@@ -446,14 +446,16 @@ def _text(x) -> str:
     return f"{x:g}" if isinstance(x, float) else str(x)
 
 
-def markdown_table(component: str) -> str:
+def markdown_table(component: str, vars_=None) -> str:
     """The variables of one native FMU as the markdown table of docs/fmi.md (build_tools/build_fmus.py
     writes it there; tests/test_fmus.py checks it is current): name, value reference, causality,
     variability, type, unit, start (or "calculated" with the C table's value at the defaults),
-    the inputs an output depends on, and the description without its trailing unit."""
+    the inputs an output depends on, and the description without its trailing unit.  ``vars_``: the
+    variables (default :func:`variables` of ``component``; controller.fmu's live in the control layer,
+    :mod:`autorotation.control.closed_loop.fmu_spec`)."""
     rows = ["| name | VR | causality | variability | type | unit | start / initial | depends on (outputs) | "
             "description |", "| --- | ---: | --- | --- | --- | --- | --- | --- | --- |"]
-    for v in variables(component):
+    for v in variables(component) if vars_ is None else vars_:
         if v.causality == "output" and v.initial == "calculated":
             start = f"calculated ({_text(v.value0)}" + (" at the defaults)" if v.type == "Real" else ")")
         else:

@@ -17,6 +17,7 @@ agree to a few hundred times rtol (tests/test_six_dof_compiled.py).
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
@@ -78,6 +79,18 @@ def config(sc, flap, rtol, max_tilt_deg, spin_up_inflow_ratio, t0):
     return cfg
 
 
+_POLAR_DATA = weakref.WeakKeyDictionary()   # Polar -> its polar_data (the packaged polars are loaded once)
+
+
+def _polar_data(polar):
+    """:func:`autorotation.native.expressions.polar_data` of ``polar``, once per Polar object."""
+    from ..native.expressions import polar_data
+    data = _POLAR_DATA.get(polar)
+    if data is None:
+        data = _POLAR_DATA[polar] = polar_data(polar)
+    return data
+
+
 class _CompiledRates:
     """solve_ivp-style rates (t, s) of one segment (flap kind, theta) through the kernel."""
 
@@ -93,18 +106,18 @@ class _CompiledRates:
         return self.kernel.rates(self.kind, s)[0]
 
 
-def compiled_descent(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio,
-                     wall) -> DescentResult:
-    """The descent of :mod:`.six_dof_descent` with the deployed phases in C (module docstring);
-    NativeUnavailable if the kernel cannot be built here."""
+def _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio, fall=None) -> dict:
+    """The stowed phase (``fall``: :func:`.six_dof_phases.deployment`'s) and the C integration of the
+    deployed phases: the segments of :func:`.six_dof_phases.finish` and the descent's end (landed,
+    diverged reason, flare and spin-up times, the end state, the rate evaluations, the
+    translation-only model of the table)."""
     from ..native import six_dof_library as lib
-    from ..native.expressions import polar_data
     from ..native.six_dof_codegen import parameters, tip_weights
-    from .six_dof_phases import deployment, finish
+    from .six_dof_phases import deployment
 
     kernel = lib.kernel(m_auto)
-    segments, t, landed, n_rhs, axial, s = deployment(design, sc, m_auto, rtol)
-    arrays = (parameters(m_auto), m_auto.x_sec, tip_weights(m_auto), polar_data(m_auto.rotor.polar))
+    segments, t, landed, n_rhs, axial, s = deployment(design, sc, m_auto, rtol, fall)
+    arrays = (parameters(m_auto), m_auto.x_sec, tip_weights(m_auto), _polar_data(m_auto.rotor.polar))
     cfg = config(sc, flap, rtol, max_tilt_deg, spin_up_inflow_ratio, t)
     flare_t = spin_t = diverged = None
     s_end = s
@@ -134,7 +147,32 @@ def compiled_descent(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, sp
         spin_t = None if math.isnan(r["spin_up_time"]) else r["spin_up_time"]
         s_end = r["y_end"][:int(r["segments"][-1][6])]
     segments[-1][7] = True
-    return finish(design, sc, segments, axial, m_auto, output_dt, landed, flare_t, s_end, diverged, max_tilt_deg,
-                  dict(flap=flap, n_rhs_evaluations=int(n_rhs), spin_up_end_time_s=spin_t,
+    return dict(segments=segments, axial=axial, landed=landed, flare_t=flare_t, spin_t=spin_t, diverged=diverged,
+                s_end=s_end, n_rhs=int(n_rhs))
+
+
+def compiled_descent(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio,
+                     wall) -> DescentResult:
+    """The descent of :mod:`.six_dof_descent` with the deployed phases in C (module docstring);
+    NativeUnavailable if the kernel cannot be built here."""
+    from .six_dof_phases import finish
+
+    d = _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio)
+    return finish(design, sc, d["segments"], d["axial"], m_auto, output_dt, d["landed"], d["flare_t"], d["s_end"],
+                  d["diverged"], max_tilt_deg,
+                  dict(flap=flap, n_rhs_evaluations=d["n_rhs"], spin_up_end_time_s=d["spin_t"],
                        integrator="compiled 6-DOF kernel (casadi C of simulation/six_dof.py), Dormand-Prince 5(4)"),
                   wall)
+
+
+def compiled_landing(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio) -> dict:
+    """The landing fields of :func:`autorotation.simulation.landing.rotor_landing` from the
+    integration of :func:`compiled_descent`, all in C (the stowed fall too:
+    :func:`autorotation.native.descent.stowed`, the compiled translation-only descent's first phase,
+    RK45 where the table's path has scipy's DOP853, both at rtol) and without its table
+    (:func:`.six_dof_phases.landing_of`: the end state and the largest tilt on the table's grid)."""
+    from ..native.descent import stowed
+    from .six_dof_phases import landing_of
+
+    d = _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio, stowed)
+    return landing_of(d["segments"], m_auto, output_dt, d["landed"], d["diverged"])

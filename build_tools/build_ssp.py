@@ -2,7 +2,10 @@
 """Build fmus/descent.ssp: the descent system (atmosphere + rotor + body FMUs) as an SSP 1.0 package;
 with --closed-loop fmus/closed_loop.ssp: the same three and controller.fmu in the loop.
 
-    python build_tools/build_ssp.py [--fmus fmus] [--out fmus/descent.ssp] [--closed-loop]
+    python build_tools/build_ssp.py [--fmus fmus] [--out fmus/descent.ssp] [--closed-loop | --six-dof]
+
+descent6.ssp (``--six-dof``, issue 27 item 8): descent.ssp's case with body.fmu in six degrees of
+freedom (CONNECTIONS6, docs/fmi.md "Six degrees of freedom").
 
 closed_loop.ssp: the nominal sample of the in-process closed loop (control/closed_loop/simulate.py):
 from the no-flare descent's state at 50 m (body h0, v0; rotor omega0, t_deploy 0), controller.fmu's
@@ -132,6 +135,30 @@ CONNECTIONS = [  # (start element, start connector, end element, end connector)
     ("rotor", "rotor_deployed", "body", "rotor_deployed"),  # Boolean: the deployment as an event
     ("rotor", "deployment_time", "body", "deployment_time"),
 ]
+# descent6.ssp (``--six-dof``): body.fmu with dof = 6 (issue 27, item 8), the channels of
+# autorotation/fmi/coupling6.py: the rotor sees the hub's air velocity in hub axes and the body's
+# rates, the body the rotor's hub force and moment, speed and inertia; two more atmosphere instances
+# give the wind at mid-stage (the stage's loads) and at the hub (the rotor's air); rho, mu, g stay
+# those at the stage's base, h (as the in-process 6-DOF)
+SIX_DOF_INSTANCES = {"atmosphere_mid": "atmosphere", "atmosphere_hub": "atmosphere"}  # instance -> FMU
+_REPLACED = {("body", "v", "rotor", "V_c"): ("body", "hub_air_up", "rotor", "V_c"),
+             ("atmosphere", "wind_u", "body", "wind_u"): ("atmosphere_mid", "wind_u", "body", "wind_u"),
+             ("atmosphere", "wind_v", "body", "wind_v"): ("atmosphere_mid", "wind_v", "body", "wind_v")}
+CONNECTIONS6 = [_REPLACED.get(c, c) for c in CONNECTIONS] + [
+    ("body", "h_mid", "atmosphere_mid", "h"),
+    ("body", "h_hub", "atmosphere_hub", "h"),
+    ("atmosphere_hub", "wind_u", "body", "wind_hub_u"),
+    ("atmosphere_hub", "wind_v", "body", "wind_hub_v"),
+    *(("body", n, "rotor", n) for n in ("p", "q", "r")),   # the rotor's attitude 0: it works in the hub frame
+    ("rotor", "H_x", "body", "hub_force_x"),
+    ("rotor", "H_y", "body", "hub_force_y"),
+    ("rotor", "flap_hub_moment_x", "body", "hub_moment_x"),
+    ("rotor", "flap_hub_moment_y", "body", "hub_moment_y"),
+    ("rotor", "omega", "body", "omega"),
+    ("rotor", "I_rotor", "body", "I_rotor"),
+]
+SSP6_SCENARIO = Scenario(h0_m=SSP_SCENARIO.h0_m, mass_factor=SSP_SCENARIO.mass_factor, t_deploy_s=SSP_SCENARIO.t_deploy_s,
+                         dof=6)
 # closed_loop.ssp (issue 28): controller.fmu wired in, commanding the collective from the body's state
 CONTROLLER = "controller"
 CLOSED_LOOP_CONNECTIONS = [
@@ -259,15 +286,21 @@ def closed_loop_case(variables: dict, design: Design = Design()) -> tuple:
     return sc, extra
 
 
-def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = SSP_SCENARIO,
-              closed_loop: bool = False) -> bytes:
-    """SystemStructure.ssd of descent.ssp, or with ``closed_loop`` of closed_loop.ssp (controller.fmu
-    wired in, :func:`closed_loop_case`; ``scenario`` then unused)."""
+def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario | None = None,
+              closed_loop: bool = False, six_dof: bool = False) -> bytes:
+    """SystemStructure.ssd of descent.ssp, with ``closed_loop`` of closed_loop.ssp (controller.fmu
+    wired in, :func:`closed_loop_case`; ``scenario`` then unused), with ``six_dof`` of descent6.ssp
+    (CONNECTIONS6, SSP6_SCENARIO by default)."""
     for prefix, ns in (("ssd", SSD_NS), ("ssc", SSC_NS), ("ssv", SSV_NS), ("osp", OSP_NS),
                        ("oms", OMS_NS)):
         ET.register_namespace(prefix, ns)
-    names = COMPONENTS + ((CONTROLLER,) if closed_loop else ())
-    mds = {c: read_model_description(str(fmu_dir / f"{c}.fmu")) for c in names}
+    if closed_loop and six_dof:
+        raise ValueError("closed_loop.ssp is translation-only (no six_dof)")
+    scenario = scenario or (SSP6_SCENARIO if six_dof else SSP_SCENARIO)
+    # instance -> FMU (descent6.ssp: two more atmosphere instances)
+    fmu_of = ({c: c for c in element_order(fmu_dir)} | ({CONTROLLER: CONTROLLER} if closed_loop else {})
+              | (SIX_DOF_INSTANCES if six_dof else {}))
+    mds = {i: read_model_description(str(fmu_dir / f"{c}.fmu")) for i, c in fmu_of.items()}
     variables = {c: {v.name: v for v in md.modelVariables} for c, md in mds.items()}
     extra = {}
     if closed_loop:
@@ -275,23 +308,24 @@ def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = SSP
     params = bindings({c: variables[c] for c in COMPONENTS}, design, scenario)
     for c, values in extra.items():
         params.setdefault(c, {}).update(values)
-    connections_ = CONNECTIONS + (CLOSED_LOOP_CONNECTIONS if closed_loop else [])
+    params.update({i: params[c] for i, c in fmu_of.items() if i not in params and c in params})
+    connections_ = CONNECTIONS6 if six_dof else CONNECTIONS + (CLOSED_LOOP_CONNECTIONS if closed_loop else [])
     used = {}
     for a, ao, b, bi in connections_:
         used.setdefault(a, set()).add(ao)
         used.setdefault(b, set()).add(bi)
 
-    name = "closed_loop" if closed_loop else "descent"
+    name = "closed_loop" if closed_loop else "descent6" if six_dof else "descent"
     root = ET.Element(_q(SSD_NS, "SystemStructureDescription"), version="1.0", name=name)
     system = ET.SubElement(root, _q(SSD_NS, "System"), name=name, description=(
         f"closed-loop flare: atmosphere, rotor, body and controller ({CLOSED_LOOP_LAW} law, nominal sensors "
         f"and servo) from the no-flare descent at {CLOSED_LOOP_START_M:g} m" if closed_loop else
-        "axial autorotative descent: atmosphere, rotor, body (GA design from 2500 m, 5 % heavier, "
-        "deployed at 4 s, no flare)"))
+        ("six-degree-of-freedom" if six_dof else "axial") + " autorotative descent: atmosphere, rotor, body "
+        "(GA design from 2500 m, 5 % heavier, deployed at 4 s, no flare)"))
     elements = ET.SubElement(system, _q(SSD_NS, "Elements"))
-    for c in element_order(fmu_dir) + ([CONTROLLER] if closed_loop else []):
+    for c, fmu in fmu_of.items():
         comp = ET.SubElement(elements, _q(SSD_NS, "Component"), name=c,
-                             type="application/x-fmu-sharedlibrary", source=f"resources/{c}.fmu")
+                             type="application/x-fmu-sharedlibrary", source=f"resources/{fmu}.fmu")
         conns = ET.SubElement(comp, _q(SSD_NS, "Connectors"))
         for v in mds[c].modelVariables:  # model-description order, only the connected ones
             if v.name not in used.get(c, ()) or v.causality not in ("input", "output"):
@@ -340,11 +374,14 @@ def build_ssd(fmu_dir: Path, design: Design = Design(), scenario: Scenario = SSP
     return ET.tostring(root, encoding="UTF-8", xml_declaration=True) + b"\n"
 
 
-def build_ssp(fmu_dir: Path = ROOT / "fmus", out: Path | None = None, closed_loop: bool = False) -> Path:
-    """fmus/descent.ssp, or with ``closed_loop`` fmus/closed_loop.ssp (controller.fmu wired in)."""
+def build_ssp(fmu_dir: Path = ROOT / "fmus", out: Path | None = None, closed_loop: bool = False,
+              six_dof: bool = False) -> Path:
+    """fmus/descent.ssp, with ``closed_loop`` fmus/closed_loop.ssp (controller.fmu wired in), with
+    ``six_dof`` fmus/descent6.ssp."""
     fmu_dir = Path(fmu_dir)
-    out = Path(out) if out is not None else fmu_dir / ("closed_loop.ssp" if closed_loop else "descent.ssp")
-    entries = {"SystemStructure.ssd": build_ssd(fmu_dir, closed_loop=closed_loop)}
+    default = "closed_loop.ssp" if closed_loop else "descent6.ssp" if six_dof else "descent.ssp"
+    out = Path(out) if out is not None else fmu_dir / default
+    entries = {"SystemStructure.ssd": build_ssd(fmu_dir, closed_loop=closed_loop, six_dof=six_dof)}
     for c in COMPONENTS + ((CONTROLLER,) if closed_loop else ()):
         entries[f"resources/{c}.fmu"] = (fmu_dir / f"{c}.fmu").read_bytes()
     _write_zip(out, entries)  # sorted, fixed timestamps: byte-identical rebuilds
@@ -355,11 +392,14 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--fmus", type=Path, default=ROOT / "fmus", help="directory of the component FMUs")
     p.add_argument("--out", type=Path, default=None,
-                   help="output .ssp (default FMUS/descent.ssp, with --closed-loop FMUS/closed_loop.ssp)")
+                   help="output .ssp (default FMUS/descent.ssp, with --closed-loop FMUS/closed_loop.ssp, "
+                        "with --six-dof FMUS/descent6.ssp)")
     p.add_argument("--closed-loop", action="store_true",
                    help="build closed_loop.ssp: the three FMUs and controller.fmu (issue 28)")
+    p.add_argument("--six-dof", action="store_true",
+                   help="build descent6.ssp: body.fmu in six degrees of freedom (CONNECTIONS6)")
     a = p.parse_args(argv)
-    path = build_ssp(a.fmus, a.out, closed_loop=a.closed_loop)
+    path = build_ssp(a.fmus, a.out, closed_loop=a.closed_loop, six_dof=a.six_dof)
     print(f"built {path} ({path.stat().st_size / 1e6:.2f} MB)")
     return 0
 

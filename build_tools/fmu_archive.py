@@ -31,7 +31,7 @@ UNITS = {
     "N.m": {"kg": 1, "m": 2, "s": -2}, "W": {"kg": 1, "m": 2, "s": -3}, "J": {"kg": 1, "m": 2, "s": -2},
     "rad": {"rad": 1}, "rad/s": {"rad": 1, "s": -1}, "rad/s2": {"rad": 1, "s": -2},
     "kg/m4": {"kg": 1, "m": -4}, "N/s": {"kg": 1, "m": 1, "s": -3}, "N.s/m": {"kg": 1, "s": -1},
-    "N/m": {"kg": 1, "s": -2}, "N.m/rad": {"kg": 1, "m": 2, "s": -2, "rad": -1},
+    "N/m": {"kg": 1, "s": -2}, "N.m/rad": {"kg": 1, "m": 2, "s": -2, "rad": -1}, "1/rad": {"rad": -1},
     # controller.fmu (the closed loop's figures as its datasheets and tuning state them)
     "Hz": {"s": -1}, "1/s": {"s": -1}, "1/s2": {"s": -2}, "deg": {"rad": 1, "factor": DEG},
     "deg/s": {"rad": 1, "s": -1, "factor": DEG}, "deg.s/m": {"rad": 1, "s": 1, "m": -1, "factor": DEG},

@@ -36,6 +36,8 @@ UNITS = {
     "Hz": {"s": -1}, "1/s": {"s": -1}, "1/s2": {"s": -2}, "deg": {"rad": 1, "factor": DEG},
     "deg/s": {"rad": 1, "s": -1, "factor": DEG}, "deg.s/m": {"rad": 1, "s": 1, "m": -1, "factor": DEG},
     "deg.s2/m": {"rad": 1, "s": 2, "m": -1, "factor": DEG},
+    "deg/m": {"rad": 1, "m": -1, "factor": DEG},
+    "deg.s/rad": {"s": 1, "factor": DEG},   # deg per rad/s: the angle units cancel to the factor
     "m/s2/sqrt(Hz)": None,   # m s^-3/2: not integer exponents, so no <BaseUnit>
 }
 BASE_UNIT_ORDER = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")

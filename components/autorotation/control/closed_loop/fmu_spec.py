@@ -5,7 +5,7 @@ The table of :mod:`autorotation.fmi.native_spec`'s kind, kept here in the contro
 defaults are the in-process loop's nominal figures, taken from their dataclasses and the laws'
 constructors (nothing is restated); build_tools/fmu_specs.py adds it to native_spec's for the build.
 
-Value references: parameters 0-34, inputs 40-44, outputs 50-57.  References 60-95 have no
+Value references: parameters 0-36, inputs 40-44, outputs 50-57.  References 60-95 have no
 variable: fmu_controller.c keeps the loop's state there (the filter, the servo, the law's state,
 the period counter, the sensor biases, the last outputs and the altimeter's latency buffer), so
 that fmi2Get/SetFMUstate and their serialisation carry it with the variables.
@@ -20,10 +20,10 @@ from ...fmi.fmu_variables import Var, input_variable as _i, output_variable as _
 MODEL_IDENTIFIER = "FlareController"
 DESCRIPTION = ("Closed-loop flare controller of the autorotation core (autorotation.control.closed_loop): "
                "altimeter, accelerometer and rotor-speed sensors with seeded noise, bias, latency and "
-               "dropouts, a steady-state Kalman filter, the control law (step, tracking, decel, open-loop) "
+               "dropouts, a steady-state Kalman filter, the control law (step, tracking, decel, open-loop, adaptive) "
                "and the collective servo, one casadi-generated period every 1/rate_hz")
 DEFAULT_EXPERIMENT = (0.0, 10.0, 0.02)
-LAW_NAMES = ("step", "tracking", "decel", "open-loop")   # the Integer parameter law's values
+LAW_NAMES = ("step", "tracking", "decel", "open-loop", "adaptive")   # the Integer parameter law's values
 PRIVATE_VR = 60   # the first value reference of the loop's state (fmu_controller.c)
 
 
@@ -44,17 +44,20 @@ def controller_variables() -> list[Var]:
     from . import actuator as act
     from . import estimator as kf
     from . import sensors as sen
+    from .adaptive import AdaptiveTracking
     from .controllers import ConstantDeceleration, StepFlare, Tracking
     from .simulate import DEFAULT_RATE_HZ
 
     s, a = sen.NOMINAL, act.NOMINAL
     gain = kf.steady_gain(s, 1.0 / DEFAULT_RATE_HZ)
     dec = lambda n: float(_default(ConstantDeceleration, n))
+    ada = lambda n: float(_default(AdaptiveTracking, n))
     outs = ("h", "v", "omega")   # a_v and g enter one period late (fmu_controller.c): no algebraic loop
     return [
         _p("law", 0, "Integer", 1, "control law: 0 = step flare on the sensed height, 1 = the optimal schedule "
                                    "tracked by feedback, 2 = constant deceleration (PI), 3 = the open-loop "
-                                   "schedule (autorotation.control.closed_loop.controllers) [1]"),
+                                   "schedule (autorotation.control.closed_loop.controllers), 4 = the "
+                                   "schedule tracked with an integral of the speed error (adaptive.py) [1]"),
         _p("seed", 1, "Integer", 0, "seed of the sensor noise, dropouts and biases (counter-based: the same "
                                     "seed gives the same numbers) [1]"),
         _p("rate_hz", 2, "Real", float(DEFAULT_RATE_HZ), "control rate 1/dt, [1, 1000] [Hz]", "Hz"),
@@ -93,8 +96,8 @@ def controller_variables() -> list[Var]:
                                               "it) [m]", "m"),
         _p("theta_flare", 25, "Real", float(_default(StepFlare, "theta_flare")), "step law: the flare pitch [rad]",
            "rad"),
-        _p("k_v", 26, "Real", float(_default(Tracking, "k_v_deg_per_m_s")), "tracking law: feedback gain on the "
-                                                                            "speed error [deg/(m/s)]", "deg.s/m"),
+        _p("k_v", 26, "Real", float(_default(Tracking, "k_v_deg_per_m_s")), "tracking and adaptive laws: feedback "
+                                                                            "gain on the speed error [deg/(m/s)]", "deg.s/m"),
         _p("v_td", 27, "Real", dec("v_td_m_s"), "decel law: target touchdown speed [m/s]", "m/s"),
         _p("h0", 28, "Real", dec("h0_m"), "decel law: height the target speed is aimed at [m]", "m"),
         _p("a_fire", 29, "Real", dec("a_fire_m_s2"), "decel law: required deceleration that fires it [m/s2]",
@@ -103,6 +106,12 @@ def controller_variables() -> list[Var]:
         _p("k_p", 31, "Real", dec("k_p_deg"), "decel law: proportional gain [deg/(m/s2)]", "deg.s2/m"),
         _p("k_i", 32, "Real", dec("k_i_deg"), "decel law: integral gain [deg/(m/s2 s)]", "deg.s/m"),
         _p("h_hold", 33, "Real", dec("h_hold_m"), "decel law: the pitch is held below h0 + h_hold [m]", "m"),
+        _p("adaptive_k_i", 34, "Real", ada("k_i_deg_per_m"), "adaptive law: gain on the integral of the speed "
+                                                            "error [deg/m]", "deg/m"),
+        _p("integral_max", 35, "Real", ada("integral_max_m"), "adaptive law: anti-windup bound on the integral of "
+                                                             "the speed error, >= 0 [m]", "m"),
+        _p("k_w", 36, "Real", ada("k_w_deg_s_per_rad"), "adaptive law: gain on the rotor-speed error "
+                                                       "[deg/(rad/s)]", "deg.s/rad"),
         _i("h", 40, 50.0, "true height above ground (connect body.h) [m]", "m"),
         _i("v", 41, 10.0, "true descent speed, positive down (connect body.v) [m/s]", "m/s"),
         _i("a_v", 42, 0.0, "true vertical acceleration, positive up (connect body.a_v): the accelerometer "

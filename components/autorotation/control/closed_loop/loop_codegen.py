@@ -22,7 +22,7 @@ formula): the sensors (:func:`.sensors.altimeter`, :func:`.sensors.accelerometer
 
 What stays in C (fmu_controller.c): the seeded counter-based random numbers, the altimeter's
 sample clock and its latency buffer (the heights of past periods), the parameter checks.  The
-tracking and open-loop laws' schedules (the optimal flare of the nominal design in still air,
+tracking, open-loop and adaptive laws' schedules (the optimal flare of the nominal design in still air,
 :func:`autorotation.control.solve_optimal_flare`) are tables inside the generated C.
 """
 from __future__ import annotations
@@ -37,19 +37,23 @@ from ...simulation.scenario import G0
 from . import actuator as act
 from . import estimator as kf
 from . import sensors as sen
+from .adaptive import AdaptiveTracking
 from .controllers import ConstantDeceleration, OpenLoopSchedule, StepFlare, Tracking
 
-LAWS = ("step", "tracking", "decel", "open-loop")
+LAWS = ("step", "tracking", "decel", "open-loop", "adaptive")   # controller.fmu's law = the index
 STATE_KEYS = {"step": ("fired", "trigger"), "tracking": ("fired", "trigger"),
-              "decel": ("fired", "integral", "h0", "hold"), "open-loop": ("fired", "t_fire", "trigger")}
+              "decel": ("fired", "integral", "h0", "hold"), "open-loop": ("fired", "t_fire", "trigger"),
+              "adaptive": ("fired", "trigger", "integral")}
 N_STATE = 8   # h_hat, v_hat, b_hat, theta_servo, c_0 .. c_3
 N_Y, N_S, N_OUT = 6, 8, 5
 # the tick's parameter vector (names as controller.fmu's parameters, control/closed_loop/fmu_spec.py)
 PARAMETERS = ("dt", "perfect", "alt_noise", "alt_range", "accel_noise_density", "omega_noise",
               "kalman_gain_h", "kalman_gain_v", "kalman_gain_b", "servo_rate_limit", "servo_bandwidth",
               "servo_deadband", "servo_theta_min", "servo_theta_max", "theta_design", "trigger_height",
-              "trigger_offset", "theta_flare", "k_v", "v_td", "h0", "a_fire", "a_max", "k_p", "k_i", "h_hold")
-CLASSES = {"step": StepFlare, "tracking": Tracking, "decel": ConstantDeceleration, "open-loop": OpenLoopSchedule}
+              "trigger_offset", "theta_flare", "k_v", "v_td", "h0", "a_fire", "a_max", "k_p", "k_i", "h_hold",
+              "adaptive_k_i", "integral_max", "k_w")
+CLASSES = {"step": StepFlare, "tracking": Tracking, "decel": ConstantDeceleration, "open-loop": OpenLoopSchedule,
+           "adaptive": AdaptiveTracking}
 
 
 class CasadiLoop(Casadi):
@@ -80,7 +84,12 @@ def law_parameters(law: str, P: dict, flare=None) -> dict:
                     a_max=P["a_max"] * G0, k_p=P["k_p"] * act.DEG, k_i=P["k_i"] * act.DEG, h_hold=P["h_hold"],
                     trigger_m=P["trigger_height"])
     tables = CLASSES[law](flare).p   # the schedule tables (numbers); the scalars from P
-    return dict(tables, theta_design=P["theta_design"], **({"k_v": P["k_v"] * act.DEG} if law == "tracking" else {}))
+    gains = {}
+    if law in ("tracking", "adaptive"):
+        gains["k_v"] = P["k_v"] * act.DEG
+    if law == "adaptive":
+        gains.update(k_i=P["adaptive_k_i"] * act.DEG, k_w=P["k_w"] * act.DEG, i_max=P["integral_max"])
+    return dict(tables, theta_design=P["theta_design"], **gains)
 
 
 def _as_sx(v):
@@ -104,7 +113,9 @@ def functions(flare=None, laws=LAWS) -> list:
         p = law_parameters(law, P, flare)
         keys = STATE_KEYS[law]
         # the initial state: Law.init on one sample with the symbolic trigger offset
-        st0 = CLASSES[law].init(SimpleNamespace(p=p), 1, P["trigger_offset"])
+        law_obj = object.__new__(CLASSES[law])   # an instance with the symbolic p (init may call super())
+        law_obj.p = p
+        st0 = law_obj.init(1, P["trigger_offset"])
         x0 = [_as_sx(st0[k]) for k in keys]
         out.append(ca.Function(f"ctrl_{cname}_init", [pv], [ca.vertcat(*x0, *[ca.SX(0.0)] * (4 - len(keys)))],
                                ["p"], ["c0"]))

@@ -45,8 +45,11 @@ enum { P_X = 0, P_K = 8, P_BH = 9, P_BA = 10, P_AV = 11, P_G = 12, P_OUT = 13, P
 #define N_P ((int)FMU_N_PARAMS)
 
 typedef int (*CtrlFn)(const casadi_real **arg, casadi_real **res, casadi_int *iw, casadi_real *w, int mem);
-static const CtrlFn INIT[4] = {ctrl_step_init, ctrl_tracking_init, ctrl_decel_init, ctrl_open_loop_init};
-static const CtrlFn TICK[4] = {ctrl_step_tick, ctrl_tracking_tick, ctrl_decel_tick, ctrl_open_loop_tick};
+/* indexed by the parameter law (fmu_spec.LAW_NAMES = loop_codegen.LAWS) */
+static const CtrlFn INIT[5] = {ctrl_step_init, ctrl_tracking_init, ctrl_decel_init, ctrl_open_loop_init,
+                               ctrl_adaptive_init};
+static const CtrlFn TICK[5] = {ctrl_step_tick, ctrl_tracking_tick, ctrl_decel_tick, ctrl_open_loop_tick,
+                               ctrl_adaptive_tick};
 
 /* ------------------------------------------------------------------------- random numbers */
 static uint64_t splitmix(uint64_t z) {
@@ -82,17 +85,18 @@ static int parameters(FmuInstance *fi, char *err, size_t n_err) {
         {VR_omega_noise, "omega_noise"}, {VR_servo_rate_limit, "servo_rate_limit"},
         {VR_servo_bandwidth, "servo_bandwidth"}, {VR_servo_deadband, "servo_deadband"}, {VR_v_td, "v_td"},
         {VR_h0, "h0"}, {VR_a_fire, "a_fire"}, {VR_a_max, "a_max"}, {VR_k_p, "k_p"}, {VR_k_i, "k_i"},
-        {VR_h_hold, "h_hold"}};
+        {VR_h_hold, "h_hold"}, {VR_integral_max, "integral_max"}};
     static const struct { unsigned vr; const char *name; } finite[] = {
         {VR_kalman_gain_h, "kalman_gain_h"}, {VR_kalman_gain_v, "kalman_gain_v"},
         {VR_kalman_gain_b, "kalman_gain_b"}, {VR_servo_theta_min, "servo_theta_min"},
         {VR_servo_theta_max, "servo_theta_max"}, {VR_rigging_offset, "rigging_offset"},
         {VR_theta_design, "theta_design"}, {VR_trigger_height, "trigger_height"},
-        {VR_trigger_offset, "trigger_offset"}, {VR_theta_flare, "theta_flare"}, {VR_k_v, "k_v"}};
+        {VR_trigger_offset, "trigger_offset"}, {VR_theta_flare, "theta_flare"}, {VR_k_v, "k_v"},
+        {VR_adaptive_k_i, "adaptive_k_i"}, {VR_k_w, "k_w"}};
     size_t j;
     double x;
-    if (check(V(law) >= 0 && V(law) <= 3, "law", V(law), "0 (step), 1 (tracking), 2 (decel) or 3 (open-loop)",
-              err, n_err)) return AR_EINPUT;
+    if (check(V(law) >= 0 && V(law) <= 4, "law", V(law), "0 (step), 1 (tracking), 2 (decel), 3 (open-loop) or "
+              "4 (adaptive)", err, n_err)) return AR_EINPUT;
     if (check(V(seed) >= 0, "seed", V(seed), ">= 0", err, n_err)) return AR_EINPUT;
     x = V(rate_hz);
     if (check(isfinite(x) && x >= 1.0 && x <= 1000.0, "rate_hz", x, "in [1, 1000] Hz", err, n_err)) return AR_EINPUT;
@@ -125,7 +129,7 @@ static void param_vector(FmuInstance *fi, double p[32]) {
                            V(servo_rate_limit), V(servo_bandwidth), V(servo_deadband), V(servo_theta_min),
                            V(servo_theta_max), V(theta_design), V(trigger_height), V(trigger_offset),
                            V(theta_flare), V(k_v), V(v_td), V(h0), V(a_fire), V(a_max), V(k_p), V(k_i),
-                           V(h_hold)};
+                           V(h_hold), V(adaptive_k_i), V(integral_max), V(k_w)};
     typedef char q_matches_loop_codegen[sizeof q == N_P * sizeof(double) ? 1 : -1];
     memcpy(p, q, sizeof q);
 }

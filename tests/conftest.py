@@ -27,6 +27,20 @@ def fmu_path(name, fmi=2):
     return FMUS / (f"{name}.fmu" if fmi == 2 else f"fmi3/{name}.fmu")
 
 
+def made_up_schedule():
+    """A made-up optimal-flare result (the fields the tracking laws read): pitch rising 0 -> 4 deg
+    and speed falling 8 -> 0.5 m/s as the height falls 20 -> 0 m, rotor speed 80 -> 70 rad/s."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from autorotation.simulation.descent import Design
+
+    h = np.linspace(20.0, 0.0, 21)
+    return SimpleNamespace(h=h, v=np.linspace(8.0, 0.5, 21), omega=np.linspace(80.0, 70.0, 21),
+                           theta=np.radians(np.linspace(0.0, 4.0, 21)), design=Design(), start=dict(h=20.0))
+
+
 def compiled_from_sources(name, fmi, tmp_path) -> Path:
     """The FMU with its Linux binary rebuilt from its sources/ by fmpy (build_platform_binary)."""
     from fmpy.build import build_platform_binary

@@ -6,6 +6,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from conftest import made_up_schedule
+
 from autorotation import control as oc
 from autorotation.control.closed_loop import (ActuatorSpec, ClosedLoopDispersion, SensorSpec,
                                               make_controller, simulate_closed_loop)
@@ -219,11 +221,12 @@ def test_cli_bad_input_exits_2_with_one_line(argv, typed, capsys):
 
 
 # ------------------------------------------------------------------ through controller.fmu
-def test_tracking_through_controller_fmu_and_our_master_lands_as_in_process(flare):
+@pytest.mark.parametrize("law", ["tracking", "adaptive"])
+def test_law_through_controller_fmu_and_our_master_lands_as_in_process(flare, law):
     """controller.fmu (perfect sensors, ideal servo) commanding rotor.fmu through our master's
     Gauss-Seidel coupling (autorotation.control.closed_loop.cosim) lands within issue 28's 0.05 m/s of
-    the in-process loop, with the same peak g to 0.05 g (measured: 0.0126 against 0.0370 m/s,
-    0.4873 against 0.4867 g)."""
+    the in-process loop, with the same peak g to 0.05 g (measured, tracking: 0.0126 against 0.0370
+    m/s, 0.4873 against 0.4867 g; adaptive: ADAPTIVE_FIGURES)."""
     from autorotation.control.closed_loop.cosim import simulate_closed_loop_cosim
     from autorotation.fmi.fmu_set import default_fmu_dir
 
@@ -232,8 +235,8 @@ def test_tracking_through_controller_fmu_and_our_master_lands_as_in_process(flar
     ideal = dict(perfect_sensors=True, servo_rate_limit=act.IDEAL.rate_limit_deg_s,
                  servo_bandwidth=act.IDEAL.bandwidth_hz, servo_deadband=act.IDEAL.deadband_deg,
                  servo_theta_min=act.IDEAL.theta_min_deg, servo_theta_max=act.IDEAL.theta_max_deg)
-    ip = simulate_closed_loop(make_controller("tracking", flare=flare), n=1, **PERFECT)
-    co = simulate_closed_loop_cosim("tracking", controller_parameters=ideal)
+    ip = simulate_closed_loop(make_controller(law, flare=flare), n=1, **PERFECT)
+    co = simulate_closed_loop_cosim(law, controller_parameters=ideal)
     assert co["landed"] and ip.landed[0]
     assert co["touchdown_speed_m_s"] == pytest.approx(ip.touchdown_speed_m_s[0], abs=0.05)
     assert co["peak_g"] == pytest.approx(ip.peak_g[0], abs=0.05)
@@ -258,21 +261,11 @@ def test_axial_rates_airspeed_moves_only_the_stage_drag():
     assert gust[3] - base[3] == pytest.approx((stage_drag(rho, v + 2.0, cda) - stage_drag(rho, v, cda)) / m)
 
 
-def _schedule():
-    """A made-up optimal-flare result (the fields the tracking laws read): pitch rising 0 -> 4 deg
-    and speed falling 8 -> 0.5 m/s as the height falls 20 -> 0 m, rotor speed 80 -> 70 rad/s."""
-    from types import SimpleNamespace
-
-    h = np.linspace(20.0, 0.0, 21)
-    return SimpleNamespace(h=h, v=np.linspace(8.0, 0.5, 21), omega=np.linspace(80.0, 70.0, 21),
-                           theta=np.radians(np.linspace(0.0, 4.0, 21)), design=DESIGN, start=dict(h=20.0))
-
-
 def test_adaptive_law_is_tracking_without_its_terms_and_integrates_the_speed_error():
     from autorotation.control.closed_loop.adaptive import AdaptiveTracking
     from autorotation.control.closed_loop.controllers import Tracking
 
-    res = _schedule()
+    res = made_up_schedule()
     est = dict(h=np.array([25.0, 10.0, 10.0]), v=np.array([8.0, 4.25, 5.25]), omega=np.full(3, 75.0), dt=0.02)
     plain = Tracking(res)
     ref, _ = plain.command(plain.init(3), est, plain.p)

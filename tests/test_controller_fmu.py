@@ -8,12 +8,13 @@ import math
 import numpy as np
 import pytest
 
-from conftest import DISCARD, ERROR, OK, fmu_path
+from conftest import DISCARD, ERROR, OK, fmu_path, made_up_schedule
 
 from autorotation.control.closed_loop import actuator as act
 from autorotation.control.closed_loop import estimator as kf
 from autorotation.control.closed_loop import loop_codegen as lc
 from autorotation.control.closed_loop import sensors as sen
+from autorotation.control.closed_loop.adaptive import AdaptiveTracking
 from autorotation.control.closed_loop.controllers import ConstantDeceleration, StepFlare
 from autorotation.simulation.descent import G0, Design
 
@@ -31,21 +32,33 @@ def _nominal_parameters(dt):
                 servo_bandwidth=a.bandwidth_hz, servo_deadband=a.deadband_deg, servo_theta_min=a.theta_min_deg,
                 servo_theta_max=a.theta_max_deg, theta_design=Design().theta_rad, trigger_height=20.0,
                 trigger_offset=0.0, theta_flare=0.0, k_v=1.0, v_td=0.3, h0=0.3, a_fire=0.8, a_max=0.9, k_p=0.1,
-                k_i=2.0, h_hold=0.2), gain
+                k_i=2.0, h_hold=0.2, adaptive_k_i=2.0, integral_max=0.5, k_w=0.1), gain
 
 
-@pytest.mark.parametrize("law", ["step", "decel"])
+def _law(law, P, schedule):
+    """The numpy law with the figures of P (as controller.fmu's parameters)."""
+    if law == "step":
+        return StepFlare(P["theta_design"])
+    if law == "decel":
+        return ConstantDeceleration(P["theta_design"], k_p_deg=P["k_p"])
+    return AdaptiveTracking(schedule, k_v_deg_per_m_s=P["k_v"], k_i_deg_per_m=P["adaptive_k_i"],
+                            k_w_deg_s_per_rad=P["k_w"], integral_max_m=P["integral_max"])
+
+
+@pytest.mark.parametrize("law", ["step", "decel", "adaptive"])
 def test_generated_period_is_the_in_process_loops_step(law):
     """ctrl_<law>_tick (casadi, before C) against the numpy functions simulate._fly calls, over 40
     random periods with nominal sensors and servo: the same estimate, command and servo position
-    to 1e-12 (one formula, two evaluators)."""
+    to 1e-12 (one formula, two evaluators).  The adaptive law on a made-up schedule with every
+    term on (k_w 0.1 deg per rad/s; integral_max 0.5 m, below the drawn integrals' range: the
+    anti-windup clip acts)."""
     dt = 0.02
     P, gain = _nominal_parameters(dt)
     pv = [P[k] for k in lc.PARAMETERS]
-    init, tick = lc.functions(None, (law,))
+    schedule = made_up_schedule()
+    init, tick = lc.functions(schedule, (law,))
     rng = np.random.default_rng(3)
-    ctrl = StepFlare(P["theta_design"]) if law == "step" else \
-        ConstantDeceleration(P["theta_design"], k_p_deg=P["k_p"])
+    ctrl = _law(law, P, schedule)
     servo = act.NOMINAL.params(dt)
     keys = lc.STATE_KEYS[law]
     c0 = np.array(init(pv)).ravel()
@@ -57,7 +70,8 @@ def test_generated_period_is_the_in_process_loops_step(law):
         noise, lost, tick_on = rng.standard_normal(3), rng.random() < 0.3, rng.random() < 0.5
         h_del, b_h, b_a = h + rng.uniform(-0.5, 0.5), rng.uniform(-0.1, 0.1), rng.uniform(-0.5, 0.5)
         x = [h + rng.normal(0, 0.3), v + rng.normal(0, 0.3), rng.normal(0, 0.05), rng.uniform(-0.1, 0.2),
-             float(rng.random() < 0.5), rng.uniform(-1, 1) if law == "decel" else 20.0, 0.3,
+             float(rng.random() < 0.5), rng.uniform(-1, 1) if law == "decel" else 20.0,
+             rng.uniform(-1, 1) if law == "adaptive" else 0.3,
              rng.uniform(-0.1, 0.1) if rng.random() < 0.5 else math.nan]
         xn, out = (np.array(a).ravel() for a in tick([h, v, a_v, G0, w, 1.0],
                                                       [*noise, lost, tick_on, h_del, b_h, b_a], x, pv))

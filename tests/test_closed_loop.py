@@ -226,7 +226,9 @@ def test_law_through_controller_fmu_and_our_master_lands_as_in_process(flare, la
     """controller.fmu (perfect sensors, ideal servo) commanding rotor.fmu through our master's
     Gauss-Seidel coupling (autorotation.control.closed_loop.cosim) lands within issue 28's 0.05 m/s of
     the in-process loop, with the same peak g to 0.05 g (measured, tracking: 0.0126 against 0.0370
-    m/s, 0.4873 against 0.4867 g; adaptive: ADAPTIVE_FIGURES)."""
+    m/s, 0.4873 against 0.4867 g; adaptive: 0.0328
+    against 0.0718 m/s, 0.4906 against 0.4863 g; law 4 run as the tracking law would miss by 0.059
+    m/s)."""
     from autorotation.control.closed_loop.cosim import simulate_closed_loop_cosim
     from autorotation.fmi.fmu_set import default_fmu_dir
 

@@ -139,7 +139,7 @@ def test_perfect_sensors_see_the_true_state_and_the_step_law_fires_at_its_height
 @pytest.mark.parametrize("name, value, words", [
     ("law", 7, "law must be 0"), ("rate_hz", 0.0, "rate_hz must be"), ("alt_dropout", 1.0, "alt_dropout"),
     ("alt_noise", -0.1, "alt_noise"), ("servo_theta_min", 25.0, "servo_theta_min"),
-    ("alt_latency", 1.0, "alt_latency")])
+    ("alt_latency", 1.0, "alt_latency"), ("integral_max", -1.0, "integral_max")])
 def test_a_bad_parameter_is_an_error_naming_it(native, name, value, words):
     c = native("controller", 2, **{name: value})
     c.fmu.enterInitializationMode()

@@ -96,8 +96,8 @@ def controller_variables() -> list[Var]:
                                               "it) [m]", "m"),
         _p("theta_flare", 25, "Real", float(_default(StepFlare, "theta_flare")), "step law: the flare pitch [rad]",
            "rad"),
-        _p("k_v", 26, "Real", float(_default(Tracking, "k_v_deg_per_m_s")), "tracking and adaptive laws: feedback "
-                                                                            "gain on the speed error [deg/(m/s)]", "deg.s/m"),
+        _p("k_v", 26, "Real", float(_default(Tracking, "k_v_deg_per_m_s")),
+           "tracking and adaptive laws: feedback gain on the speed error [deg/(m/s)]", "deg.s/m"),
         _p("v_td", 27, "Real", dec("v_td_m_s"), "decel law: target touchdown speed [m/s]", "m/s"),
         _p("h0", 28, "Real", dec("h0_m"), "decel law: height the target speed is aimed at [m]", "m"),
         _p("a_fire", 29, "Real", dec("a_fire_m_s2"), "decel law: required deceleration that fires it [m/s2]",

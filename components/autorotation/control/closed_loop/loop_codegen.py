@@ -101,7 +101,7 @@ def _as_sx(v):
 
 def functions(flare=None, laws=LAWS) -> list:
     """The casadi Functions ``ctrl_<law>_init`` and ``ctrl_<law>_tick`` of every law (module
-    docstring); ``flare``: the optimal-flare result the tracking and open-loop laws follow."""
+    docstring); ``flare``: the optimal-flare result the tracking, open-loop and adaptive laws follow."""
     import casadi as ca
 
     xp = _namespace()

@@ -13,10 +13,11 @@ then each error source alone at its nominal size, then all of them (nominal); p5
 touchdown speed and p99 g of each.
 grade: p95 against the sensor grade (every sensor error x G, the servo and dispersions nominal).
 tune: the tracking law's speed gain k_v against p95 (nominal everything).
-mpc: the solve time of the casadi flare problem re-solved on line (the MPC of issue 28, not built
-as a law): from the states of the nominal tracking flight (true state) every 0.2 s below 20 m,
-each solve warm-started from the previous optimum; wall and CPU time per solve, their p99 and
-IPOPT's iterations.
+mpc: the MPC law (control/closed_loop/mpc.py) in the loop: its solve time per re-solve (CPU =
+process_time, and wall), p50/p99/max against its period, SQP iterations and failures, from the
+perfect-knowledge flight and a nominal Monte Carlo of --samples (default 20) samples; the touchdown
+statistics of both; the CPU time per sample and the projection to 10,000 samples on 2 workers.
+--mpc-max-iter 1 is the real-time iteration (one SQP step per re-solve).
 The optimal flare the tracking law follows is solved once (still air, default settings).  One JSON
 line per row on stdout.
 """
@@ -45,6 +46,9 @@ def main(argv=None):
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--controller", default="tracking")
+    ap.add_argument("--mpc-max-iter", type=int, default=None)
+    ap.add_argument("--mpc-elements", type=int, default=None)
+    ap.add_argument("--mpc-period", type=float, default=None)
     a = ap.parse_args(argv)
 
     from autorotation.control.closed_loop import actuator as act
@@ -54,14 +58,14 @@ def main(argv=None):
     from autorotation.control.solve import solve_optimal_flare
     from autorotation.simulation.descent import Design, Scenario
 
-    flare = solve_optimal_flare(Design(), Scenario())
+    flare = None if a.mode == "mpc" else solve_optimal_flare(Design(), Scenario())
     ctrl = lambda name, **kw: make_controller(name, flare=flare, **kw)
     kw = dict(seed=a.seed, workers=a.workers)
     if a.mode == "speed":
         n = a.samples or 10_000
         for name in ("step", "tracking", "decel"):
             c = ctrl(name)
-            w0, c0 = time.perf_counter(), time.process_time()
+            c0 = time.process_time()
             ch0 = os.times()
             res = simulate_closed_loop(c, n=n, **kw)
             ch1 = os.times()
@@ -70,11 +74,11 @@ def main(argv=None):
             _row("nominal", res, workers=a.workers, wall_s=round(time.perf_counter() - w0, 2),
                  cpu_s=round(cpu, 2), loadavg=os.getloadavg()[0])
         return
+    if a.mode == "mpc":
+        _mpc(a, sen, act, dsp, simulate_closed_loop)
+        return
     n = a.samples or 1000
     c = ctrl(a.controller)
-    if a.mode == "mpc":
-        _mpc(flare, ctrl("tracking"), sen, act, dsp, simulate_closed_loop)
-        return
     if a.mode == "tune":
         for k_v in (0.0, 0.5, 1.0, 2.0, 4.0):
             _row(f"k_v {k_v} deg per m/s", simulate_closed_loop(ctrl("tracking", k_v_deg_per_m_s=k_v), n=n, **kw),
@@ -114,40 +118,39 @@ def main(argv=None):
     _row("all (nominal sensors, servo, dispersions)", simulate_closed_loop(c, n=n, **kw))
 
 
-def _mpc(flare, ctrl, sen, act, dsp, simulate_closed_loop):
-    import numpy as np
+def _mpc(a, sen, act, dsp, simulate_closed_loop):
 
-    from autorotation.control.collocation import flare_nlp
+    from autorotation.control.closed_loop.mpc import MPC, solve_time_stats
 
-    st = flare.settings
-    run = simulate_closed_loop(ctrl, n=1, sensors=sen.PERFECT, actuator=act.IDEAL, dispersion=dsp.NONE,
-                               record=1)
-    tr = {k: v[:, 0] for k, v in run.trajectories.items()}
-    nlp = flare_nlp(flare.design, flare.scenario, st.flare_height_m, int(st.n_elements), int(st.degree),
-                    float(st.smooth_width))
-    solver = nlp.solver(st.max_iter, st.tol, st.max_cpu_time_s)
-    X = np.vstack([flare.h, flare.v, flare.omega, flare.theta])[:, 1:]
-    w = nlp.pack(X, flare.theta_dot, flare.flare_duration_s)
-    rows = []
-    idx = [i for i in range(len(tr["t"])) if 1.0 < tr["h"][i] <= st.flare_height_m][::10]  # every 0.2 s
-    for i in idx:
-        x0 = np.array([tr["h"][i], tr["v"][i], tr["omega"][i], tr["theta"][i]])
-        t_left = tr["h"][i] / max(tr["v"][i], 0.1)
-        lbx, ubx, lbg, ubg = nlp.bounds(st, x0, t_left)
-        p = np.concatenate([x0, [st.regularisation, st.rate_limit_rad_s]])
-        w0, c0 = time.perf_counter(), time.process_time()
-        sol = solver(x0=np.clip(w, lbx, ubx), p=p, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
-        wall, cpu = time.perf_counter() - w0, time.process_time() - c0
-        stats = solver.stats()
-        w = np.asarray(sol["x"], dtype=float).ravel()
-        rows.append((wall, cpu))
-        print(json.dumps(dict(h_m=round(float(x0[0]), 3), v_m_s=round(float(x0[1]), 3), wall_s=round(wall, 3),
-                              cpu_s=round(cpu, 3), iterations=int(stats.get("iter_count", 0)),
-                              status=str(stats.get("return_status")))), flush=True)
-    walls, cpus = np.array(rows).T
-    print(json.dumps(dict(case="mpc solve time", solves=len(rows), wall_p50_s=float(np.percentile(walls, 50)),
-                          wall_p99_s=float(np.percentile(walls, 99)), cpu_p50_s=float(np.percentile(cpus, 50)),
-                          cpu_p99_s=float(np.percentile(cpus, 99)), loadavg=os.getloadavg()[0])), flush=True)
+    tuning = {k: v for k, v in (("max_iter", a.mpc_max_iter), ("n_elements", a.mpc_elements),
+                                ("period_s", a.mpc_period)) if v is not None}
+    t0 = time.perf_counter()
+    c = MPC(**tuning)
+    c.problem
+    setup = time.perf_counter() - t0
+    s = c.settings
+    info = dict(period_s=s.period_s, n_elements=s.n_elements, degree=s.degree, max_iter=s.max_iter,
+                setup_wall_s=round(setup, 2), cpu_model=_cpu_model(), cores=os.cpu_count())
+    for label, n, kw in (("perfect (true state, ideal servo, no dispersion)", 1,
+                          dict(sensors=sen.PERFECT, actuator=act.IDEAL, dispersion=dsp.NONE)),
+                         ("nominal (sensors, servo, dispersions)", a.samples or 20, {})):
+        c.log.clear()
+        c0 = time.process_time()
+        res = simulate_closed_loop(c, n=n, seed=a.seed, **kw)
+        cpu = time.process_time() - c0
+        st = solve_time_stats(c.log)
+        _row(label, res, **info, **{k: (round(v, 4) if isinstance(v, float) else v) for k, v in st.items()},
+             cpu_s=round(cpu, 2), cpu_per_sample_s=round(cpu / n, 4),
+             projected_10000_on_2_cores_s=round(cpu / n * 10_000 / 2, 0),
+             cpu_p99_within_period=bool(st["cpu_p99_s"] <= s.period_s), loadavg=os.getloadavg()[0])
+
+
+def _cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            return next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
+    except (OSError, StopIteration):
+        return "unknown"
 
 
 if __name__ == "__main__":

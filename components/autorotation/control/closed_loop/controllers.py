@@ -14,6 +14,8 @@ omega (rad/s) and the period dt (s).
     1.0 deg per m/s, the largest of (0, 0.5, 1, 2, 4) with no sample over the 2.24 g limit in the
     nominal Monte Carlo (``build_tools/benchmark_closed_loop.py tune``: p95 3.61, 1.86, 0.99,
     0.79, 0.74 m/s; P(g > 2.24) 0, 0, 0, 0.006, 0.026; 500 samples).
+(c) :class:`.mpc.MPC`: the casadi flare problem re-solved on the estimated state every 0.2 s on a
+    shrinking horizon to touchdown, warm-started (its own module, :mod:`.mpc`).
 (d) :class:`ConstantDeceleration`: an explicit law from the kinematics alone: the deceleration that
     brings v to v_td at h_0 at a constant rate is a* = (v |v| - v_td^2) / (2 (h - h_0)); the flare
     fires once a* >= a_fire and then a PI loop on the deceleration error drives the pitch:
@@ -144,4 +146,4 @@ class OpenLoopSchedule:
         tau = xp.where(fired, est["t"] + est["dt"] - t_fire, 0.0)
         theta = xp.where(fired, xp.interp(tau, p["t_tab"], p["theta_tab"]), p["theta_design"])
         return theta, dict(state, fired=fired, t_fire=t_fire)
-CONTROLLERS = ("step", "tracking", "decel", "open-loop")
+CONTROLLERS = ("step", "tracking", "decel", "open-loop", "mpc")   # "mpc": (c), in .mpc

@@ -72,6 +72,10 @@ def make_controller(name: str, design: Design = Design(), scenario: Scenario = S
         return StepFlare(design.theta_rad, **tuning)
     if name == "decel":
         return ConstantDeceleration(design.theta_rad, **tuning)
+    if name == "mpc":
+        from .mpc import MPC
+
+        return MPC(design, scenario, flare=flare, **tuning)
     if flare is None:
         from ..solve import solve_optimal_flare, still_air
 

@@ -22,17 +22,23 @@ elapsed time) and its multipliers.
 
 The law, per sample: latched at h_est <= the trigger height (the optimal problem's flare height,
 plus the sample's trigger offset), like the tracking law; a re-solve every ``period_s`` while
-h_est > ``h_freeze_m``; between re-solves, and below h_freeze, the pitch command follows the last
-plan against the time since it was solved, taken at the end of the control period (over which
-the servo ramps):
+h_est > ``h_freeze_m`` (latched: below it, and for a climbing stage, v_est <= 0, the plan is held)
+; between re-solves and once held, the pitch command follows the last plan against the time
+since it was solved, taken at the end of the control period (over which the servo ramps):
 
     theta_cmd(t) = theta_plan(t + dt - t_solve)
+
+(the plan against the height instead, as the tracking law flies its schedule, landed at 0.54 m/s
+with perfect knowledge instead of 0.027 m/s: the coarse plan's 17 nodes interpolated in height
+miss the steep pitch rise of the last metre).
 
 The start pitch of a re-solve is the law's own previous command (the controller does not measure
 the pitch; with an ideal servo it is the pitch).  The solve is taken as instantaneous (the plan
 applies from the period it was solved in); the benchmark measures that its time is below the
-period.  A failed solve (no convergence, e.g. from a state where the g limit cannot be met) keeps
-the last iterate if it is finite, else the previous plan; :attr:`MPC.log` counts them.
+period.  A failed solve (no convergence within the iteration budget, e.g. from a state where the g
+limit cannot be met) keeps the previous plan on its own clock (the nominal plan for a first
+solve) and is retried one period later; :attr:`MPC.log` counts them.  (Taking the last iterate instead flew one sample of four
+into the ground at 16 m/s.)
 
 The model the MPC holds is the nominal one (the design's mass, the standard day, the scenario's
 inflow model); the samples' dispersions are what its feedback must absorb.
@@ -54,6 +60,7 @@ DEFAULT_ELEMENTS = 8
 DEFAULT_DEGREE = 2
 DEFAULT_H_FREEZE_M = 0.5      # below it no re-solve: the plan is held (t_f -> 0 degenerates)
 DEFAULT_MAX_ITER = 10
+QP_MAX_ITER = 100             # qrqp's active-set iterations per QP (a degenerate QP took 1.5 s)
 
 
 @dataclass(frozen=True)
@@ -107,7 +114,7 @@ class FlareMPCProblem:
         key = (id(nlp), settings.max_iter, settings.tol_pr, settings.tol_du)
         if key not in _SOLVERS:
             opts = dict(qpsol="qrqp", qpsol_options=dict(print_iter=False, print_header=False,
-                                                          error_on_fail=False),
+                                                          error_on_fail=False, max_iter=QP_MAX_ITER),
                         print_time=False, print_header=False, print_iteration=False, print_status=False,
                         max_iter=int(settings.max_iter), tol_pr=float(settings.tol_pr),
                         tol_du=float(settings.tol_du), error_on_fail=False)
@@ -136,6 +143,7 @@ class FlareMPCProblem:
         if not sol["success"]:
             raise RuntimeError(f"the MPC's nominal flare did not converge ({sol['status']})")
         self.w_nominal, self.lam_x_nominal, self.lam_g_nominal = w, lam_x, lam_g
+        self.nominal_plan = dict(t=sol["t"], theta=sol["theta"])
         self.nominal_touchdown_m_s = float(w[nlp.iX][nlp.n_x * (nlp.n_col - 1) + 1] * nlp.scale[1])
 
     def unpack(self, w):
@@ -220,11 +228,12 @@ class MPC:
         pr = self.problem
         n_nodes = 1 + pr.nlp.n_col
         return dict(fired=np.zeros(n, dtype=bool), trigger=self.p["trigger_m"] + trigger_offset_m,
-                    t_solve=np.full(n, -np.inf), x0=np.zeros((n, 4)), cmd=np.full(n, self.p["theta_design"]),
+                    t_solve=np.full(n, -np.inf), t_try=np.full(n, -np.inf), x0=np.zeros((n, 4)), cmd=np.full(n, self.p["theta_design"]),
                     w=np.repeat(pr.w_nominal[None, :], n, axis=0),
                     lam_x=np.repeat(pr.lam_x_nominal[None, :], n, axis=0),
                     lam_g=np.repeat(pr.lam_g_nominal[None, :], n, axis=0),
-                    plan_t=np.zeros((n, n_nodes)), plan_theta=np.full((n, n_nodes), self.p["theta_design"]))
+                    held=np.zeros(n, dtype=bool), plan_t=np.zeros((n, n_nodes)),
+                    plan_theta=np.full((n, n_nodes), self.p["theta_design"]))
 
     def command(self, state, est, p, xp=np):
         pr, s = self.problem, self.settings
@@ -232,7 +241,9 @@ class MPC:
         h, v, w = (np.asarray(est[k], dtype=float) for k in ("h", "v", "omega"))
         first = np.logical_and(~state["fired"], h <= state["trigger"])
         fired = np.logical_or(state["fired"], first)
-        due = fired & (h > s.h_freeze_m) & (t - state["t_solve"] >= s.period_s - 1e-9)
+        held = state["held"] | (fired & (h <= s.h_freeze_m))
+        # no re-solve once held, nor for a climbing stage (v >= 0 is a bound of the problem)
+        due = fired & ~held & (v > 0.0) & (t - state["t_try"] >= s.period_s - 1e-9)
         st = {k: (a.copy() if isinstance(a, np.ndarray) else a) for k, a in state.items()}
         for i in np.flatnonzero(due):
             x0 = np.array([h[i], v[i], w[i], st["cmd"][i]])
@@ -241,16 +252,19 @@ class MPC:
             else:
                 w0 = pr.shift(st["w"][i], st["x0"][i], t - st["t_solve"][i])
             sol = pr.solve(x0, w0, st["lam_x"][i], st["lam_g"][i])
+            st["t_try"][i] = t
             self.log.append((sol["cpu_s"], sol["wall_s"], sol["iterations"], sol["success"]))
-            if not sol["finite"] and not first[i]:
-                continue   # keep the previous plan
+            if not sol["success"]:
+                if not first[i]:
+                    continue   # keep the previous plan, on its own clock
+                sol = dict(pr.nominal_plan, w=pr.w_nominal, lam_x=pr.lam_x_nominal, lam_g=pr.lam_g_nominal)
             st["w"][i], st["lam_x"][i], st["lam_g"][i] = sol["w"], sol["lam_x"], sol["lam_g"]
             st["plan_t"][i], st["plan_theta"][i] = sol["t"], sol["theta"]
             st["x0"][i], st["t_solve"][i] = x0, t
         tau = t + dt - st["t_solve"]
         planned = np.array([np.interp(tau[i], st["plan_t"][i], st["plan_theta"][i]) if fired[i]
                             else p["theta_design"] for i in range(len(h))])
-        st["cmd"], st["fired"] = planned, fired
+        st["cmd"], st["fired"], st["held"] = planned, fired, held
         return planned, st
 
 

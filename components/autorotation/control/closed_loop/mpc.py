@@ -117,7 +117,8 @@ class FlareMPCProblem:
                                                           error_on_fail=False, max_iter=QP_MAX_ITER),
                         print_time=False, print_header=False, print_iteration=False, print_status=False,
                         max_iter=int(settings.max_iter), tol_pr=float(settings.tol_pr),
-                        tol_du=float(settings.tol_du), error_on_fail=False)
+                        tol_du=float(settings.tol_du), error_on_fail=False,
+                        show_eval_warnings=False)   # NaN probes of the line search (SQP backs off)
             _SOLVERS[key] = ca.nlpsol("flare_mpc", "sqpmethod", nlp.nlp, opts)
         self.solver = _SOLVERS[key]
         # the nominal solution (the first guess of every sample): from ``guess``, an optimal flare

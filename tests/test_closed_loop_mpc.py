@@ -26,7 +26,7 @@ def mpc_perfect():
 def test_mpc_with_perfect_knowledge_lands_within_the_replay(mpc_perfect):
     """With the true state and an ideal servo the MPC re-solves the flare every 0.2 s on the state
     and lands no faster than the open-loop replay + 0.05 m/s and under the 2.24 g limit, every
-    re-solve converged.  Like the tracking law it lands softer than the replay (measured 0.027 m/s
+    re-solve converged.  Like the tracking law it lands softer than the replay (measured 0.043 m/s
     against 0.140 m/s): the re-solves on the true state take out the replay's model gap."""
     c, res = mpc_perfect
     assert res.landed[0]

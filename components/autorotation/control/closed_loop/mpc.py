@@ -26,7 +26,11 @@ h_est > ``h_freeze_m`` (latched: below it, and for a climbing stage, v_est <= 0,
 ; between re-solves and once held, the pitch command follows the last plan against the time
 since it was solved, taken at the end of the control period (over which the servo ramps):
 
-    theta_cmd(t) = theta_plan(t + dt - t_solve)
+    theta_cmd(t) = theta_plan(t + dt - t_solve) + k_v (v_est - v_plan(t - t_solve))
+
+with the tracking law's speed feedback on the plan, k_v = 1 deg per m/s (its gain, not tuned for
+the MPC; without it, p95 was 3.50 m/s instead of 0.85 m/s on 20 nominal samples, the plan
+alone being flown open loop between re-solves and in the held last 0.5 m)
 
 (the plan against the height instead, as the tracking law flies its schedule, landed at 0.54 m/s
 with perfect knowledge instead of 0.027 m/s: the coarse plan's 17 nodes interpolated in height
@@ -66,13 +70,15 @@ QP_MAX_ITER = 100             # qrqp's active-set iterations per QP (a degenerat
 @dataclass(frozen=True)
 class MPCSettings:
     """The MPC's tuning (SI units): re-solve period, mesh, freeze height, the SQP's iteration
-    budget and tolerances; ``flare``: the optimal-flare problem's limits (:class:`FlareSettings`)."""
+    budget and tolerances; ``k_v_deg_per_m_s``: the speed feedback on the plan between re-solves
+    (0: none); ``flare``: the optimal-flare problem's limits (:class:`FlareSettings`)."""
 
     period_s: float = DEFAULT_PERIOD_S
     n_elements: int = DEFAULT_ELEMENTS
     degree: int = DEFAULT_DEGREE
     h_freeze_m: float = DEFAULT_H_FREEZE_M
     max_iter: int = DEFAULT_MAX_ITER
+    k_v_deg_per_m_s: float = 1.0
     tol_pr: float = 1e-7
     tol_du: float = 1e-6
     flare: FlareSettings = FlareSettings()
@@ -144,7 +150,7 @@ class FlareMPCProblem:
         if not sol["success"]:
             raise RuntimeError(f"the MPC's nominal flare did not converge ({sol['status']})")
         self.w_nominal, self.lam_x_nominal, self.lam_g_nominal = w, lam_x, lam_g
-        self.nominal_plan = dict(t=sol["t"], theta=sol["theta"])
+        self.nominal_plan = dict(t=sol["t"], theta=sol["theta"], v=sol["v"])
         self.nominal_touchdown_m_s = float(w[nlp.iX][nlp.n_x * (nlp.n_col - 1) + 1] * nlp.scale[1])
 
     def unpack(self, w):
@@ -192,7 +198,7 @@ class FlareMPCProblem:
         t, X, _, tf = self.unpack(w if finite else args["x0"])
         return dict(w=w if finite else args["x0"], lam_x=np.asarray(sol["lam_x"], dtype=float).ravel(),
                     lam_g=np.asarray(sol["lam_g"], dtype=float).ravel(), t=t,
-                    theta=np.concatenate([[x0[3]], X[3]]), success=ok, finite=finite, tf=tf,
+                    theta=np.concatenate([[x0[3]], X[3]]), v=np.concatenate([[x0[1]], X[1]]), success=ok, finite=finite, tf=tf,
                     iterations=int(stats.get("iter_count", 0)), status=str(stats.get("return_status")),
                     cpu_s=cpu, wall_s=wall)
 
@@ -233,7 +239,7 @@ class MPC:
                     w=np.repeat(pr.w_nominal[None, :], n, axis=0),
                     lam_x=np.repeat(pr.lam_x_nominal[None, :], n, axis=0),
                     lam_g=np.repeat(pr.lam_g_nominal[None, :], n, axis=0),
-                    held=np.zeros(n, dtype=bool), plan_t=np.zeros((n, n_nodes)),
+                    held=np.zeros(n, dtype=bool), plan_t=np.zeros((n, n_nodes)), plan_v=np.zeros((n, n_nodes)),
                     plan_theta=np.full((n, n_nodes), self.p["theta_design"]))
 
     def command(self, state, est, p, xp=np):
@@ -260,11 +266,13 @@ class MPC:
                     continue   # keep the previous plan, on its own clock
                 sol = dict(pr.nominal_plan, w=pr.w_nominal, lam_x=pr.lam_x_nominal, lam_g=pr.lam_g_nominal)
             st["w"][i], st["lam_x"][i], st["lam_g"][i] = sol["w"], sol["lam_x"], sol["lam_g"]
-            st["plan_t"][i], st["plan_theta"][i] = sol["t"], sol["theta"]
+            st["plan_t"][i], st["plan_theta"][i], st["plan_v"][i] = sol["t"], sol["theta"], sol["v"]
             st["x0"][i], st["t_solve"][i] = x0, t
         tau = t + dt - st["t_solve"]
-        planned = np.array([np.interp(tau[i], st["plan_t"][i], st["plan_theta"][i]) if fired[i]
-                            else p["theta_design"] for i in range(len(h))])
+        k_v = math.radians(s.k_v_deg_per_m_s)
+        planned = np.array([np.interp(tau[i], st["plan_t"][i], st["plan_theta"][i])
+                            + k_v * (v[i] - np.interp(tau[i] - dt, st["plan_t"][i], st["plan_v"][i]))
+                            if fired[i] else p["theta_design"] for i in range(len(h))])
         st["cmd"], st["fired"], st["held"] = planned, fired, held
         return planned, st
 

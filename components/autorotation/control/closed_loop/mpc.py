@@ -41,8 +41,8 @@ the pitch; with an ideal servo it is the pitch).  The solve is taken as instanta
 applies from the period it was solved in); the benchmark measures that its time is below the
 period.  A failed solve (no convergence within the iteration budget, e.g. from a state where the g
 limit cannot be met) keeps the previous plan on its own clock (the nominal plan for a first
-solve) and is retried one period later; :attr:`MPC.log` counts them.  (Taking the last iterate instead flew one sample of four
-into the ground at 16 m/s.)
+solve) and is retried one period later; :attr:`MPC.log` counts them.  (Taking the last
+iterate instead flew one sample of four into the ground at 16 m/s.)
 
 The model the MPC holds is the nominal one (the design's mass, the standard day, the scenario's
 inflow model); the samples' dispersions are what its feedback must absorb.
@@ -111,8 +111,9 @@ class FlareMPCProblem:
 
         self.design, self.scenario, self.settings = design, still_air(scenario), settings
         st = settings.flare
-        self.nlp = nlp = flare_nlp(design, replace(self.scenario, flare_height_m=None), float(st.flare_height_m),
-                                   int(settings.n_elements), int(settings.degree), float(st.smooth_width))
+        self.nlp = nlp = flare_nlp(design, replace(self.scenario, flare_height_m=None),
+                                   float(st.flare_height_m), int(settings.n_elements), int(settings.degree),
+                                   float(st.smooth_width))
         if nlp.momentum or nlp.dynamic:
             raise ValueError("the MPC supports the paper inflow model (v_i explicit) only")
         self.u_max = st.rate_limit_rad_s
@@ -198,7 +199,8 @@ class FlareMPCProblem:
         t, X, _, tf = self.unpack(w if finite else args["x0"])
         return dict(w=w if finite else args["x0"], lam_x=np.asarray(sol["lam_x"], dtype=float).ravel(),
                     lam_g=np.asarray(sol["lam_g"], dtype=float).ravel(), t=t,
-                    theta=np.concatenate([[x0[3]], X[3]]), v=np.concatenate([[x0[1]], X[1]]), success=ok, finite=finite, tf=tf,
+                    theta=np.concatenate([[x0[3]], X[3]]), v=np.concatenate([[x0[1]], X[1]]),
+                    success=ok, finite=finite, tf=tf,
                     iterations=int(stats.get("iter_count", 0)), status=str(stats.get("return_status")),
                     cpu_s=cpu, wall_s=wall)
 
@@ -235,12 +237,13 @@ class MPC:
         pr = self.problem
         n_nodes = 1 + pr.nlp.n_col
         return dict(fired=np.zeros(n, dtype=bool), trigger=self.p["trigger_m"] + trigger_offset_m,
-                    t_solve=np.full(n, -np.inf), t_try=np.full(n, -np.inf), x0=np.zeros((n, 4)), cmd=np.full(n, self.p["theta_design"]),
+                    t_solve=np.full(n, -np.inf), t_try=np.full(n, -np.inf), x0=np.zeros((n, 4)),
+                    cmd=np.full(n, self.p["theta_design"]),
                     w=np.repeat(pr.w_nominal[None, :], n, axis=0),
                     lam_x=np.repeat(pr.lam_x_nominal[None, :], n, axis=0),
                     lam_g=np.repeat(pr.lam_g_nominal[None, :], n, axis=0),
-                    held=np.zeros(n, dtype=bool), plan_t=np.zeros((n, n_nodes)), plan_v=np.zeros((n, n_nodes)),
-                    plan_theta=np.full((n, n_nodes), self.p["theta_design"]))
+                    held=np.zeros(n, dtype=bool), plan_t=np.tile(np.arange(n_nodes, dtype=float), (n, 1)),
+                    plan_v=np.zeros((n, n_nodes)), plan_theta=np.full((n, n_nodes), self.p["theta_design"]))
 
     def command(self, state, est, p, xp=np):
         pr, s = self.problem, self.settings
@@ -270,11 +273,22 @@ class MPC:
             st["x0"][i], st["t_solve"][i] = x0, t
         tau = t + dt - st["t_solve"]
         k_v = math.radians(s.k_v_deg_per_m_s)
-        planned = np.array([np.interp(tau[i], st["plan_t"][i], st["plan_theta"][i])
-                            + k_v * (v[i] - np.interp(tau[i] - dt, st["plan_t"][i], st["plan_v"][i]))
-                            if fired[i] else p["theta_design"] for i in range(len(h))])
+        plan = (interp_rows(tau, st["plan_t"], st["plan_theta"])
+                + k_v * (v - interp_rows(tau - dt, st["plan_t"], st["plan_v"])))
+        planned = np.where(fired, plan, p["theta_design"])
         st["cmd"], st["fired"], st["held"] = planned, fired, held
         return planned, st
+
+
+def interp_rows(x, xs, ys):
+    """np.interp of x[i] on the row (xs[i], ys[i]) for every i at once (xs rows increasing; held
+    at the end values outside)."""
+    x = np.asarray(x, dtype=float)
+    j = np.clip(np.sum(xs <= x[:, None], axis=1) - 1, 0, xs.shape[1] - 2)
+    r = np.arange(xs.shape[0])
+    x0, x1 = xs[r, j], xs[r, j + 1]
+    f = np.clip((x - x0) / np.where(x1 > x0, x1 - x0, 1.0), 0.0, 1.0)
+    return ys[r, j] + f * (ys[r, j + 1] - ys[r, j])
 
 
 def solve_time_stats(log) -> dict:

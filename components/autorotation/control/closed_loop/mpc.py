@@ -16,8 +16,9 @@ Made fast by measured means (docs/closed_loop.md, "MPC"): a coarse mesh (N = 8 R
 degree 2, 16 collocation points, 73 unknowns, against the offline problem's 30 x 3), and casadi's
 ``sqpmethod`` with the active-set QP ``qrqp`` and the exact Hessian of the SX problem instead of
 IPOPT (an interior-point method warm-starts poorly: it re-enters the barrier; SQP from the
-previous optimum needs 1-3 iterations).  Warm start: the previous solution shifted by the time
-since it was computed (its trajectory interpolated at the new node times, t_f shortened by the
+previous optimum needs 2-4 iterations), with a budget of 5 SQP iterations per re-solve (with
+10, the CPU time's p99 over 20 nominal samples was 190-305 ms against the 0.2 s period).
+Warm start: the previous solution shifted by the time since it was computed (its trajectory interpolated at the new node times, t_f shortened by the
 elapsed time) and its multipliers.
 
 The law, per sample: latched at h_est <= the trigger height (the optimal problem's flare height,
@@ -63,7 +64,7 @@ DEFAULT_PERIOD_S = 0.2        # the re-solve rate: 5 Hz
 DEFAULT_ELEMENTS = 8
 DEFAULT_DEGREE = 2
 DEFAULT_H_FREEZE_M = 0.5      # below it no re-solve: the plan is held (t_f -> 0 degenerates)
-DEFAULT_MAX_ITER = 10
+DEFAULT_MAX_ITER = 5            # SQP iterations per re-solve: a bounded solve time (10 gave CPU p99 190-305 ms)
 QP_MAX_ITER = 100             # qrqp's active-set iterations per QP (a degenerate QP took 1.5 s)
 
 

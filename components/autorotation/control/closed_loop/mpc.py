@@ -18,8 +18,8 @@ degree 2, 16 collocation points, 73 unknowns, against the offline problem's 30 x
 IPOPT (an interior-point method warm-starts poorly: it re-enters the barrier; SQP from the
 previous optimum needs 2-4 iterations), with a budget of 5 SQP iterations per re-solve (with
 10, the CPU time's p99 over 20 nominal samples was 190-305 ms against the 0.2 s period).
-Warm start: the previous solution shifted by the time since it was computed (its trajectory interpolated at the new node times, t_f shortened by the
-elapsed time) and its multipliers.
+Warm start: the previous solution shifted by the time since it was computed (its trajectory
+interpolated at the new node times, t_f shortened by the elapsed time) and its multipliers.
 
 The law, per sample: latched at h_est <= the trigger height (the optimal problem's flare height,
 plus the sample's trigger offset), like the tracking law; a re-solve every ``period_s`` while

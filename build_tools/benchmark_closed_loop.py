@@ -17,7 +17,6 @@ mpc: the MPC law (control/closed_loop/mpc.py) in the loop: its solve time per re
 process_time, and wall), p50/p99/max against its period, SQP iterations and failures, from the
 perfect-knowledge flight and a nominal Monte Carlo of --samples (default 20) samples; the touchdown
 statistics of both; the CPU time per sample and the projection to 10,000 samples on 2 workers.
---mpc-max-iter 1 is the real-time iteration (one SQP step per re-solve).
 The optimal flare the tracking law follows is solved once (still air, default settings).  One JSON
 line per row on stdout.
 """
@@ -65,7 +64,7 @@ def main(argv=None):
         n = a.samples or 10_000
         for name in ("step", "tracking", "decel"):
             c = ctrl(name)
-            c0 = time.process_time()
+            w0, c0 = time.perf_counter(), time.process_time()
             ch0 = os.times()
             res = simulate_closed_loop(c, n=n, **kw)
             ch1 = os.times()

@@ -24,7 +24,7 @@ DESCRIPTION = ("Fly the last part of the descent (from a steady descent at --sta
                "(the paper's flare fired on the sensed height), tracking (the optimal flare's schedule "
                "by feedback, gain-scheduled on height), decel (constant-deceleration law), open-loop "
                "(the optimal schedule against time, no feedback), mpc (the optimal flare re-solved on the "
-               "estimated state every 0.2 s to touchdown, warm-started SQP; about 0.8 s of CPU per sample).  docs/closed_loop.md.")
+               "estimated state every 0.2 s to touchdown, warm-started SQP; about 1.2 s of CPU per sample).  docs/closed_loop.md.")
 
 
 def register(sub):

@@ -10,6 +10,18 @@ a second, :func:`~autorotation.physics.parachute.inflation_history`) is left out
 without a lag.  State per sample (x, y, h, v_x, v_y, v): m east / north of the start, height above
 ground, m/s east / north, descent speed positive down.
 
+Two canopies (a drogue and a main, "dual deployment"): the canopy opened at deployment is the
+drogue (``drag_area_m2``); the main (``main_drag_area_m2``) takes over at ``main_deploy_height_m``,
+at once (its inflation and opening shock left out as the drogue's; the drag area after it is
+whatever the caller counts: the main alone if the drogue is cut away, main + drogue if it stays).
+A sample deployed at or below the main's height flies the main from its deployment (the single
+canopy).  Typical sounding- and high-power-rocket practice: the drogue at apogee, descending at
+17-21 m/s (55-70 ft/s), the main at 90-300 m (300-1000 ft) (payloadbay.com, "Dual deployment";
+Stanford SSI wiki, "Dual deployment": 500-700 ft; Georgia Tech USLI recovery: 55 ft/s under the
+drogue, main at 600 ft; MIT Rocket Team recovery: 55 ft/s, main at 700 ft).  The drogue phase runs
+in height from the end of the opening phase down to the main's height (a phase boundary, so the
+drag-area step is never inside a step of the integrator), then the main's phase to the ground.
+
 Integration (:mod:`.batch_ode`, vectorised over the samples, a step per sample; rtol, default
 1e-7, on every state): the free fall and the first OPENING_S = 5 s under the canopy in time by
 Dormand-Prince 5(4), the rest with the height as the independent variable (h = h_dep (1 - sigma),
@@ -62,7 +74,8 @@ def _air(groups, h, dT):
 def simulate_parachute_batch(drag_area_m2, mass_kg, wind_uv, h0_m=3000.0, v0_m_s=0.0, t_deploy_s=3.09,
                              stage_drag_area_m2=0.0, stage_crossflow_area_m2=0.0, vx0_m_s=0.0, vy0_m_s=0.0,
                              atmosphere=("thesis",), atmosphere_index=0, temperature_offset_K=0.0,
-                             rtol=1e-7, stats=None, integrator="rosenbrock") -> dict:
+                             rtol=1e-7, stats=None, integrator="rosenbrock", main_drag_area_m2=None,
+                             main_deploy_height_m=None) -> dict:
     """N parachute descents at once (module docstring); every argument broadcasts to (N,).
 
     drag_area_m2: the canopy's C_D S (m^2); mass_kg: everything under it (kg); wind_uv(h, idx) ->
@@ -71,9 +84,13 @@ def simulate_parachute_batch(drag_area_m2, mass_kg, wind_uv, h0_m=3000.0, v0_m_s
     atmosphere_index the model of each sample; temperature_offset_K: ISA+dT.  stats: a dict that
     receives each phase's iteration and step counts (:mod:`.batch_ode`).  integrator: the canopy
     phase's, "rosenbrock" (ROS34PW2, module docstring) or "dopri" (Dormand-Prince 5(4), as before
-    it: the same model, ~6x slower, for comparisons).
+    it: the same model, ~6x slower, for comparisons).  main_drag_area_m2 (m^2) and
+    main_deploy_height_m (m above ground), both or neither: the main canopy that replaces
+    ``drag_area_m2`` (then the drogue's) at that height (module docstring).
     Returns dict of (N,) arrays: landing_x_m, landing_y_m, drift_m, touchdown_time_s,
-    touchdown_speed_m_s (vertical), touchdown_horizontal_speed_m_s, deploy_height_m, deploy_speed_m_s.
+    touchdown_speed_m_s (vertical), touchdown_horizontal_speed_m_s, deploy_height_m, deploy_speed_m_s,
+    main_deploy_time_s and main_deploy_speed_m_s (the main's opening: the deployment's own for a
+    sample that flies the main from its deployment, or a single canopy).
     """
     if not (np.isfinite(rtol) and 1e-12 <= rtol <= 1e-2):
         raise ValueError(f"rtol must lie in [1e-12, 1e-2], got {rtol!r}")
@@ -84,17 +101,27 @@ def simulate_parachute_batch(drag_area_m2, mass_kg, wind_uv, h0_m=3000.0, v0_m_s
         vy0_m_s, atmosphere_index, temperature_offset_K)))
     if np.any(~np.isfinite(arrs[0])) or np.any(arrs[0] <= 0) or np.any(arrs[1] <= 0) or np.any(arrs[2] <= 0):
         raise ValueError("drag_area_m2, mass_kg and h0_m must be finite and > 0")
+    if (main_drag_area_m2 is None) != (main_deploy_height_m is None):
+        raise ValueError("main_drag_area_m2 and main_deploy_height_m go together (a main canopy and its height)")
+    two = main_drag_area_m2 is not None
+    mcds, hmain = np.broadcast_arrays(np.atleast_1d(np.asarray(main_drag_area_m2 if two else arrs[0], dtype=float)),
+                                      np.atleast_1d(np.asarray(main_deploy_height_m if two else np.inf, dtype=float)),
+                                      arrs[0])[:2]
+    if np.any(~np.isfinite(mcds)) or np.any(mcds <= 0) or np.any(np.isnan(hmain)) or np.any(hmain < 0):
+        raise ValueError("main_drag_area_m2 must be finite and > 0, main_deploy_height_m >= 0")
     if np.any((arrs[9] < 0) | (arrs[9] >= len(atmosphere)) | (arrs[9] != np.floor(arrs[9]))):
         raise ValueError(f"atmosphere_index must index the {len(atmosphere)} atmosphere model(s) given")
     order = np.argsort(arrs[9], kind="stable")   # the samples sorted by atmosphere model (:func:`_groups`)
     cds, m, h0, v0, tdep, cda, cna, vx0, vy0, ai, dT = (np.array(a, dtype=float)[order] for a in arrs)
+    mcds, hmain = np.array(mcds, dtype=float)[order], np.array(hmain, dtype=float)[order]
     ai = ai.astype(int)
     n = cds.size
     stats = {} if stats is None else stats
 
-    def phase_rates(idx, canopy):
-        """rates(h, v_x, v_y, v) -> (dv_x/dt, dv_y/dt, dv/dt) of the samples idx (sorted positions)."""
-        groups, dTi, cdsi, mi, cdai, cnai, widx = _groups(atmosphere, ai[idx]), dT[idx], cds[idx], m[idx], \
+    def phase_rates(idx, canopy, drag_area=cds):
+        """rates(h, v_x, v_y, v) -> (dv_x/dt, dv_y/dt, dv/dt) of the samples idx (sorted positions),
+        under the canopy of C_D S drag_area (sorted) if ``canopy``, else in free fall."""
+        groups, dTi, cdsi, mi, cdai, cnai, widx = _groups(atmosphere, ai[idx]), dT[idx], drag_area[idx], m[idx], \
             cda[idx], cna[idx], order[idx]
 
         def rates(h, v_x, v_y, v):
@@ -107,10 +134,10 @@ def simulate_parachute_batch(drag_area_m2, mass_kg, wind_uv, h0_m=3000.0, v0_m_s
             return ax, ay, -vertical_acceleration(0.0, stage_drag(rho, v, cdai), mi, g)
         return rates
 
-    def in_time(duration, canopy):
+    def in_time(duration, canopy, drag_area=cds):
         """make_fun of a phase integrated in time t = sigma duration, y = (x, y, h, v_x, v_y, v)."""
         def make_fun(idx):
-            T, rates = duration[idx][:, None], phase_rates(idx, canopy)
+            T, rates = duration[idx][:, None], phase_rates(idx, canopy, drag_area)
 
             def fun(sigma, s):
                 ax, ay, dv = rates(s[:, 2], s[:, 3], s[:, 4], s[:, 5])
@@ -128,40 +155,58 @@ def simulate_parachute_batch(drag_area_m2, mass_kg, wind_uv, h0_m=3000.0, v0_m_s
         raise ValueError("every parachute descent must deploy above the ground")
     out = dict(deploy_height_m=y[:, 2].copy(), deploy_speed_m_s=y[:, 5].copy())
 
-    # phase 2a, the first OPENING_S under the canopy in time (the speed may start at 0, at apogee)
-    opening = in_time(np.full(n, OPENING_S), True)
+    # phase 2a, the first OPENING_S under the canopy in time (the speed may start at 0, at apogee):
+    # the drogue where the main opens lower down, else the main (or the single canopy)
+    drogue = y[:, 2] > hmain
+    cds_open = np.where(drogue, cds, mcds)
+    opening = in_time(np.full(n, OPENING_S), True, cds_open)
     y = integrate_independent(opening(np.arange(n)), opening, y, rtol=rtol, atol=rtol,
                               stats=stats.setdefault("opening", {}))
     if np.any(y[:, 2] <= 0) or np.any(y[:, 5] <= 0.0):
         raise ValueError(f"every parachute descent must still be in the air, descending, {OPENING_S:g} s after "
                          "its deployment")
+    if np.any(drogue & (y[:, 2] <= hmain)):
+        raise ValueError(f"the main canopy's height must lie below the height {OPENING_S:g} s after the deployment "
+                         "(the drogue's opening phase), or at or above the deployment height")
 
-    # phase 2, under the canopy, the height the independent variable: h = h_dep (1 - sigma), the
-    # states z = (t, x, y, v_x, v_y, v), dz/dsigma = (dz/dt) (dt/dsigma), dt/dsigma = h_dep / v
-    # (v > 0 under a canopy: it only descends).  Stiff (module docstring): ROS34PW2, its Jacobian in
-    # the velocity columns (the rates do not depend on t, x, y)
-    hdep = y[:, 2].copy()
+    # phases 2b (the drogue, down to the main's height) and 2c (the main, to the ground), the height
+    # the independent variable: h = top - (top - bottom) sigma, the states z = (t, x, y, v_x, v_y, v),
+    # dz/dsigma = (dz/dt) (dt/dsigma), dt/dsigma = (top - bottom) / v (v > 0 under a canopy: it only
+    # descends).  Stiff (module docstring): ROS34PW2, its Jacobian in the velocity columns (the rates
+    # do not depend on t, x, y)
+    def canopy(top, bottom, drag_area, sub):
+        """make_fun of a canopy phase of the samples sub (sorted positions) from top to bottom (m)."""
+        def make_fun(idx):
+            H0, dH, rates = top[idx], top[idx] - bottom[idx], phase_rates(sub[idx], True, drag_area)
 
-    def canopy(idx):
-        H, rates = hdep[idx], phase_rates(idx, True)
+            def fun(sigma, z):
+                ax, ay, dv = rates(H0 - dH * sigma, z[:, 3], z[:, 4], z[:, 5])
+                dt_ds = dH / np.maximum(z[:, 5], 1e-3)
+                dz = np.empty_like(z)
+                dz[:, 0] = dt_ds
+                for k, rate in ((1, z[:, 3]), (2, z[:, 4]), (3, ax), (4, ay), (5, dv)):
+                    dz[:, k] = dt_ds * rate
+                return dz
+            return fun
+        return make_fun
 
-        def fun(sigma, z):
-            ax, ay, dv = rates(H * (1.0 - sigma), z[:, 3], z[:, 4], z[:, 5])
-            dt_ds = H / np.maximum(z[:, 5], 1e-3)
-            dz = np.empty_like(z)
-            dz[:, 0] = dt_ds
-            for k, rate in ((1, z[:, 3]), (2, z[:, 4]), (3, ax), (4, ay), (5, dv)):
-                dz[:, k] = dt_ds * rate
-            return dz
-        return fun
+    def fly(z, top, bottom, drag_area, sub, name):
+        make_fun = canopy(top, bottom, drag_area, sub)
+        if integrator == "dopri":
+            return integrate_independent(make_fun(np.arange(sub.size)), make_fun, z, rtol=rtol, atol=rtol,
+                                         stats=stats.setdefault(name, {}))
+        return integrate_rosenbrock(make_fun(np.arange(sub.size)), make_fun, z, rtol=rtol, atol=rtol,
+                                    columns=(3, 4, 5), stats=stats.setdefault(name, {}))
 
     z = np.column_stack([tdep + OPENING_S, y[:, 0], y[:, 1], y[:, 3], y[:, 4], y[:, 5]])
-    if integrator == "dopri":
-        z = integrate_independent(canopy(np.arange(n)), canopy, z, rtol=rtol, atol=rtol,
-                                  stats=stats.setdefault("canopy", {}))
-    else:
-        z = integrate_rosenbrock(canopy(np.arange(n)), canopy, z, rtol=rtol, atol=rtol, columns=(3, 4, 5),
-                                 stats=stats.setdefault("canopy", {}))
+    top = y[:, 2].copy()
+    out["main_deploy_time_s"], out["main_deploy_speed_m_s"] = tdep.copy(), out["deploy_speed_m_s"].copy()
+    d = np.flatnonzero(drogue)
+    if d.size:
+        z[d] = fly(z[d], top[d], hmain[d], cds, d, "drogue")
+        top[d] = hmain[d]
+        out["main_deploy_time_s"][d], out["main_deploy_speed_m_s"][d] = z[d, 0], z[d, 5]
+    z = fly(z, top, np.zeros(n), mcds, np.arange(n), "canopy")
     out["touchdown_time_s"] = z[:, 0]
     out["landing_x_m"], out["landing_y_m"] = z[:, 1], z[:, 2]
     out["touchdown_speed_m_s"] = z[:, 5]

@@ -19,6 +19,13 @@ Each basis is one row group of one table (:func:`trade_table`):
     p95 touchdown speed, not the perfect-knowledge replay), beside the parachute sized for the
     same touchdown speed.
 
+Every row with a touchdown speed gives the horizontal one too (:func:`horizontal_touchdown_text`):
+in still air with no horizontal start (``Scenario.horizontal`` False) it is 0 by construction, not
+a result -- the rotor's descent then carries no horizontal state
+(:func:`autorotation.simulation.descent.landing_fields`), and the canopy's point-mass drag
+(:func:`autorotation.physics.parachute.canopy_acceleration`) has no horizontal component without a
+relative wind, so both land straight down; in a wind both come from simulations (rows (d)).
+
 Every rotor number carries the inflow band (:func:`inflow_band`: the same descent under every
 validated inflow configuration, :func:`autorotation.studies.validation.band_configs`).  What is not
 modelled is listed (:data:`NOT_MODELLED`): the rotor's deployment (unfolding) load above all.
@@ -49,7 +56,7 @@ from .validation import scenario_for
 
 __all__ = ["NACA0012_THICKNESS_RATIO", "ChuteSettings", "blade_stowed_volume_m3", "stage_volume_m3",
            "rotor_reference", "canopy_for_speed", "canopy_of_area", "opening_load",
-           "opening_load_sensitivity", "descent_and_drift", "rotor_drift", "rotor_landing_in", "air_travel_m", "lower_is_better", "trade_table",
+           "opening_load_sensitivity", "descent_and_drift", "horizontal_touchdown_text", "rotor_drift", "rotor_landing_in", "air_travel_m", "lower_is_better", "trade_table",
            "markdown_table"]
 
 NACA0012_THICKNESS_RATIO = 0.12  # t/c of the NACA 0012 section (the model's polar, polars.py)
@@ -272,6 +279,18 @@ def descent_and_drift(canopy_row: dict, deploy: dict, winds: dict, settings: Chu
     return dict(descent_time_s=d["duration_s"], speed_at_deploy_height_m_s=float(d["v"][0]),
                 touchdown_speed_m_s=float(d["v"][-1]), t=d["t"], h=d["h"],
                 drift_m={k: w.drift_m(d["t"], d["h"]) for k, w in winds.items()})
+
+
+def horizontal_touchdown_text(speed_m_s: float, scenario: Scenario) -> str:
+    """``"<v> m/s across"`` (the horizontal touchdown speed over the ground, m/s), marked "0 by
+    construction" in a scenario without horizontal motion (module docstring); ValueError if such a
+    scenario reports a non-zero one (the construction would be broken)."""
+    v = float(speed_m_s)
+    if scenario.horizontal:
+        return f"{v:.2f} m/s across"
+    if v != 0.0:
+        raise ValueError(f"a still-air descent reports {v!r} m/s across: it should have no horizontal motion")
+    return f"{v:.2f} m/s across (still air: 0 by construction)"
 
 
 # --------------------------------------------------------------------------------------------

@@ -288,3 +288,19 @@ def test_band_text_gives_the_range_and_its_count():
     assert tr.band_text([8.4846, 9.4601, 8.55]) == " (8.48-9.46 over 3 inflow models)"
     assert tr.band_text([8.48], ".2f") == "" and tr.band_text([None, 8.48]) == ""
     assert tr.band_text([0.53, 0.42], ".2f", "models") == " (0.42-0.53 over 2 models)"
+
+
+def test_horizontal_touchdown_text_is_zero_by_construction_only_in_still_air():
+    """Still air, no horizontal start: the rotor's descent has no horizontal state (its summary says 0)
+    and a non-zero value would break the construction; in a wind the value is printed as it is."""
+    from autorotation.physics.wind import WindProfile
+    from autorotation.simulation.descent import Scenario, landing_fields
+
+    still = Scenario()
+    assert not still.horizontal
+    v0 = landing_fields({"t": [0.0, 1.0]})["touchdown_horizontal_speed_m_s"]
+    assert tr.horizontal_touchdown_text(v0, still) == "0.00 m/s across (still air: 0 by construction)"
+    with pytest.raises(ValueError, match="still-air"):
+        tr.horizontal_touchdown_text(0.3, still)
+    windy = Scenario(wind=WindProfile("constant", 5.0, 270.0))
+    assert tr.horizontal_touchdown_text(4.846, windy) == "4.85 m/s across"

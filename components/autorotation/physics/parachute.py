@@ -80,6 +80,12 @@ relative to the air, D = -1/2 rho (C_D S) |V_rel| V_rel with V_rel = (v_x - wind
 (without its added mass and Coriolis terms); the canopy drifts with the wind once its horizontal
 relative speed has decayed (a time constant of about v_terminal / g, under a second).
 
+Two canopies (drogue + main, "dual deployment"): each descends at its own :func:`terminal_speed`
+(the drag area of whatever is open, the mass of everything under it); the drogue is sized with
+:func:`area_for_speed_with_own_mass` for a fast descent (17-21 m/s in rocketry practice) and the
+main opens low (90-300 m); the switch between them, at the main's height, and its sources are in
+:mod:`autorotation.simulation.parachute_descent`.
+
 Knacke's mass ratio R_m = rho (C_D S)_o^(3/2) / m (:func:`mass_ratio`) says which regime applies:
 R_m -> 0 is the infinite-mass case (the speed hardly decays during the inflation: C_x alone), R_m of order 1 and above a finite mass (X_1 well below 1).
 """

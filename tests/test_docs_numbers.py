@@ -192,6 +192,18 @@ CLAIMS = [
               number("wind_drift", "parachute: 2-sigma ellipse semi-axes, P(within 1000 m)"),
               number("wind_drift", "parachute for the rotor's 8.48 m/s: 2-sigma ellipse semi-axes, P(within 1000 m)")),
           "the wind study's drift, time in the air, footprints"),
+    # the drogue + main of the footprint (issue 29 item 5: a two-stage canopy in the parachute batch)
+    Claim("docs/wind.md", r"main of a drogue \+ main \(a ([\d.]+) m\^2 drogue for 20 m/s\s+opened at deployment, the main at "
+          r"300 m\) drifts ([\d.]+) km in (\d+) s at 12 m/s and spreads\s+([\d.]+) x ([\d.]+) km \((\d+) % within 1 km\): "
+          r"less than the rotor, because it spends (\d+) s in the air\s+against the rotor's (\d+) s and the single canopy's (\d+) s",
+          lambda: (lambda s0, d, e, r, c: (s0[0], d[0] / 1e3, d[1], e[0] / 1e3, e[1] / 1e3, 100 * e[2], d[1], r[1], c[1]))(
+              number("wind_drift", "drogue + main: drogue S0, its C_D S, main S0 (the goal canopy), main height, speed at "
+                                   "the main's opening (still air), mass under them"),
+              number("wind_drift", "drogue + main: drift at 12 m/s (power law), time in the air"),
+              number("wind_drift", "drogue + main: 2-sigma ellipse semi-axes, P(within 1000 m)"),
+              number("wind_drift", "GA optimum (paper table 1): drift at 12 m/s (power law), time in the air"),
+              number("wind_drift", "parachute: drift at 12 m/s (power law), time in the air")),
+          "the drogue + main's drift, time in the air and footprint"),
     Claim("docs/wind.md", r"lands with a large horizontal ground speed \(([\d.]+) m/s at 10 m/s at\s+10 m, ([\d.]+) m/s at "
           r"12 m/s\)",
           lambda: (lambda v: (v[-2], v[-1]))(

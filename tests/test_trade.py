@@ -255,6 +255,17 @@ def test_trade_notebook_rows_and_invariants(trade_study):
     assert r["drift"]["rotor"]["touchdown_horizontal_speed_m_s"]["constant"] == pytest.approx(w, rel=0.05)
     for k, d in r["drift"].items():
         assert d["drift_m"]["power law"] > d["drift_m"]["constant"]    # the descents start far above 10 m
+    # the canopies flown through the winds (simulation.parachute_descent): the quasi-steady drift (moving
+    # with the air from deployment) within 1 % of the simulated one for one canopy (measured 0.25 %), 3 % for
+    # the drogue + main (its main's transient at 300 m and the drogue's; measured 2.1 %); in the constant
+    # wind they land at its speed; under the power law (0 at the ground) they lag the shear: between
+    # 0 and the wind at 10 m
+    for lab, tol in (("goal canopy", 0.01), ("dual deployment", 0.03)):
+        d = r["drift"][lab]
+        for k in ("constant", "power law"):
+            assert d["simulated_drift_m"][k] == pytest.approx(d["drift_m"][k], rel=tol)
+        assert d["touchdown_horizontal_speed_m_s"]["constant"] == pytest.approx(w, rel=1e-3)
+        assert 0.5 * w < d["touchdown_horizontal_speed_m_s"]["power law"] < w
     o = r["opening"]["goal canopy"]
     assert o["force_N"] == pytest.approx(o["cx"] * o["x1"] * o["steady_drag_N"], rel=1e-12)
     assert r["opening_vs_rotor"]["parachute_a_v_g"] > r["opening_vs_rotor"]["rotor_max_g"]

@@ -255,6 +255,17 @@ def test_trade_notebook_rows_and_invariants(trade_study):
     assert r["drift"]["rotor"]["touchdown_horizontal_speed_m_s"]["constant"] == pytest.approx(w, rel=0.05)
     for k, d in r["drift"].items():
         assert d["drift_m"]["power law"] > d["drift_m"]["constant"]    # the descents start far above 10 m
+    # the canopies flown through the winds (simulation.parachute_descent): the quasi-steady drift (moving
+    # with the air from deployment) within 1 % of the simulated one for one canopy (measured 0.25 %), 3 % for
+    # the drogue + main (its main's transient at 300 m and the drogue's; measured 2.1 %); in the constant
+    # wind they land at its speed; under the power law (0 at the ground) they lag the shear: between
+    # 0 and the wind at 10 m
+    for lab, tol in (("goal canopy", 0.01), ("dual deployment", 0.03)):
+        d = r["drift"][lab]
+        for k in ("constant", "power law"):
+            assert d["simulated_drift_m"][k] == pytest.approx(d["drift_m"][k], rel=tol)
+        assert d["touchdown_horizontal_speed_m_s"]["constant"] == pytest.approx(w, rel=1e-3)
+        assert 0.5 * w < d["touchdown_horizontal_speed_m_s"]["power law"] < w
     o = r["opening"]["goal canopy"]
     assert o["force_N"] == pytest.approx(o["cx"] * o["x1"] * o["steady_drag_N"], rel=1e-12)
     assert r["opening_vs_rotor"]["parachute_a_v_g"] > r["opening_vs_rotor"]["rotor_max_g"]
@@ -288,3 +299,19 @@ def test_band_text_gives_the_range_and_its_count():
     assert tr.band_text([8.4846, 9.4601, 8.55]) == " (8.48-9.46 over 3 inflow models)"
     assert tr.band_text([8.48], ".2f") == "" and tr.band_text([None, 8.48]) == ""
     assert tr.band_text([0.53, 0.42], ".2f", "models") == " (0.42-0.53 over 2 models)"
+
+
+def test_horizontal_touchdown_text_is_zero_by_construction_only_in_still_air():
+    """Still air, no horizontal start: the rotor's descent has no horizontal state (its summary says 0)
+    and a non-zero value would break the construction; in a wind the value is printed as it is."""
+    from autorotation.physics.wind import WindProfile
+    from autorotation.simulation.descent import Scenario, landing_fields
+
+    still = Scenario()
+    assert not still.horizontal
+    v0 = landing_fields({"t": [0.0, 1.0]})["touchdown_horizontal_speed_m_s"]
+    assert tr.horizontal_touchdown_text(v0, still) == "0.00 m/s across (still air: 0 by construction)"
+    with pytest.raises(ValueError, match="still-air"):
+        tr.horizontal_touchdown_text(0.3, still)
+    windy = Scenario(wind=WindProfile("constant", 5.0, 270.0))
+    assert tr.horizontal_touchdown_text(4.846, windy) == "4.85 m/s across"

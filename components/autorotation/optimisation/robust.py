@@ -16,13 +16,15 @@ Screening (``screen_scenarios`` k > 0, statistic "max" only): ``differential_evo
 only if its J is <= its parent's (``updating="deferred"``: trial i against member i), so a trial whose
 J provably exceeds the parent's is rejected whatever its exact value.  J is bounded below by the
 same formula over any subset of the training scenarios (the max of a subset <= the max; the penalty
-counts only grow), or by ``penalty`` if the rest might fail: J >= min(J_subset, penalty).  Each
+counts only grow; a design with a failed descent scores max(``penalty``, the formula over the
+points that ran), which only grows too), so J >= J_subset with no exception.  Each
 trial is first run at the k scenarios that most often held the worst tolerance point so far; only
 the trials whose bound does not exceed their parent's J are run at the rest.  The optimiser's
 trajectory, and so its optimum, is unchanged (the rejected trials' returned J is the bound, flagged
 in ``history``).  The parents' J come from ``differential_evolution``'s own callback
-(``intermediate_result.population_energies``, :meth:`RobustEvaluator.callback`): the first
-generation after the initial population is run in full.
+(``intermediate_result.population_energies``, :meth:`RobustEvaluator.callback`); those of the first
+generation are the initial population's own J, in the order ``differential_evolution`` keeps them
+(:meth:`RobustEvaluator._evaluate_kwargs`), so only the initial population is run in full.
 """
 from __future__ import annotations
 
@@ -114,18 +116,32 @@ class RobustEvaluator(PopulationEvaluator):
         self.n_calls = 0
         self.n_simulations = 0
         self.wall_s = 0.0
+        self._de_init = None          # "armed" by callback(), then the initial population's J
 
     def callback(self, progress=None):
         """A ``differential_evolution`` callback that records the population's J (the next trials'
-        parents, member by member) for the screening, then calls ``progress`` (e.g. a GAProgress)."""
+        parents, member by member) for the screening, then calls ``progress`` (e.g. a GAProgress).
+        Creating it also arms the screening of the first generation (:meth:`_evaluate_kwargs`)."""
+        self._de_init = "armed" if self.n_calls == 0 else None
+
         def cb(intermediate_result):
             self.parent_J = np.array(intermediate_result.population_energies, dtype=float)
             return progress(intermediate_result) if progress is not None else None
         return cb
 
     def _evaluate_kwargs(self):
+        """The parents' J of this call: the last callback's population energies; for the first
+        generation (no callback yet) the initial population's J, as ``differential_evolution``
+        stores them: its first call is the initial population (every member feasible, no
+        constraints) and it then swaps the lowest energy into member 0
+        (``DifferentialEvolutionSolver._promote_lowest_energy``)."""
         t, self.parent_J = self.parent_J, None
-        return dict(parent_J=t)
+        init, self._de_init = self._de_init, None
+        if isinstance(init, np.ndarray) and t is None:
+            t = init.copy()
+            l = int(np.argmin(t))
+            t[[0, l]] = t[[l, 0]]
+        return dict(parent_J=t, _record_init=isinstance(init, str))
 
     def _run(self, nb, R, c, th, rows, cols, out):
         """Run designs ``rows`` at training scenarios ``cols`` (every pitch level) into ``out``."""
@@ -152,15 +168,17 @@ class RobustEvaluator(PopulationEvaluator):
         fin = np.isfinite(V) & E
         box, ebox = V[:, :, :nl].reshape(S, -1), E[:, :, :nl].reshape(S, -1)
         bad = (ebox & ~np.isfinite(box)).any(axis=1)
-        worst = np.where(bad, np.inf, np.max(np.where(ebox & np.isfinite(box), box, -np.inf), axis=1))
-        stat = worst if self.statistic == "max" else np.percentile(np.where(np.isfinite(box), box, 1e3), 95, axis=1)
+        worst_run = np.max(np.where(ebox & np.isfinite(box), box, -np.inf), axis=1)   # over the points that ran
+        worst = np.where(bad, np.inf, worst_run)
+        stat = np.where(np.isfinite(worst_run), worst_run, 0.0) if self.statistic == "max" else \
+            np.percentile(np.where(np.isfinite(box), box, 1e3), 95, axis=1)
         n_stalled = (ST & E).reshape(S, -1).sum(axis=1) + (E & ~np.isfinite(V)).reshape(S, -1).sum(axis=1)
         n_transient = (~EQ[:, :, :nl] & fin[:, :, :nl]).reshape(S, -1).sum(axis=1)
         n_infeasible = (~FE[:, :, :nl] & fin[:, :, :nl]).reshape(S, -1).sum(axis=1)
-        J = np.where(bad, self.penalty, stat + self.stall_penalty_m_s * n_stalled
-                     + self.transient_penalty_m_s * n_transient + self.infeasible_penalty_m_s * n_infeasible)
+        J = stat + self.stall_penalty_m_s * n_stalled + self.transient_penalty_m_s * n_transient \
+            + self.infeasible_penalty_m_s * n_infeasible
+        J = np.where(bad, np.maximum(self.penalty, J), J)   # a failed descent: at least the penalty
         complete = o["done"].all(axis=1)
-        J = np.where(complete | bad, J, np.minimum(J, self.penalty))
         return J, worst, n_stalled, n_transient, n_infeasible, complete
 
     @property
@@ -168,7 +186,7 @@ class RobustEvaluator(PopulationEvaluator):
         """Training points per design (scenarios x pitch levels, margin points included)."""
         return len(self.scenarios) * (len(self.pitch_levels) + len(self.margin_levels))
 
-    def evaluate(self, x, parent_J=None):
+    def evaluate(self, x, parent_J=None, _record_init=False):
         """Per-design details: dict of arrays speeds (S, n_scen, n_levels), stalled (same), omega,
         equilibrium, levels (pitch offsets, the margin ones last), J, worst (max over the training
         points of the tolerances), n_stalled, n_transient, complete (every scenario run; False: a
@@ -196,6 +214,8 @@ class RobustEvaluator(PopulationEvaluator):
                 need = need[~(bound[need] > np.asarray(parent_J, dtype=float)[need])]
         J, worst, n_stalled, n_transient, n_infeasible, complete = self._objective(o, S)
         self.n_screened += int((~complete).sum())
+        if _record_init:
+            self._de_init = J.copy()
         nl = len(self.pitch_levels)
         box = np.where(np.isfinite(o["V"][:, :, :nl]), o["V"][:, :, :nl], -np.inf).max(axis=2)  # (S, n)
         for i in rows[complete & np.isfinite(worst)]:

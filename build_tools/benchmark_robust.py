@@ -18,7 +18,8 @@
   K scenarios, :class:`~autorotation.optimisation.robust.RobustEvaluator`): wall and CPU time (with
   ``--workers 1`` the descents run in this process, so the CPU time is the work, less sensitive to
   the machine's load than the wall time), descents run, trials screened out and the optimum, which
-  must not depend on K.
+  must not depend on K; ``--seed`` the optimiser's seed (another seed checks that the optimum is
+  no artefact of one).
 
 The machine's load average is printed next to the figures: on a shared machine they move with it.
 """
@@ -35,7 +36,7 @@ from autorotation.studies import robust as rb
 TABLE1 = dict(nb=4, radius_m=1.9213, chord_m=0.0926, theta_deg=-2.8123)
 
 
-def robust_ga(popsize: int, maxiter: int, screens, workers: int = 1):
+def robust_ga(popsize: int, maxiter: int, screens, workers: int = 1, seed: int = 1):
     """The robust optimisation at the notebook's training set for each screening value (module docstring)."""
     from scipy.optimize import differential_evolution
 
@@ -45,6 +46,7 @@ def robust_ga(popsize: int, maxiter: int, screens, workers: int = 1):
     u = rb.Uncertainty(pitch_deg=0.25, atmospheres=("thesis", "isa"), temperature_K=15.0, mass_fraction=0.05,
                        deploy_s=0.5, inflow_models=("paper", "castles_gray-calibrated"))
     bounds = [(2, 8), (1.0, 3.0), (0.05, 0.40), (-6.0, -2.0)]
+    print(f"seed {seed}, population {popsize} x 4, {maxiter} generations")
     print("| screen K | designs | descents run | of all | trials screened | wall [s] | CPU [s] | load at start | optimum | J [m/s] |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     sweeper = exe.Sweeper(workers, "", progress=False) if workers > 1 else None
@@ -56,7 +58,7 @@ def robust_ga(popsize: int, maxiter: int, screens, workers: int = 1):
             t, cpu = time.perf_counter(), time.process_time()
             o = differential_evolution(ev, bounds, integrality=[True, False, False, False], vectorized=True,
                                        updating="deferred", popsize=popsize, maxiter=maxiter, tol=0.0, atol=0.0,
-                                       mutation=(0.5, 1.0), recombination=0.7, seed=1, polish=False, init="sobol",
+                                       mutation=(0.5, 1.0), recombination=0.7, seed=seed, polish=False, init="sobol",
                                        callback=ev.callback())
             wall, cpu = time.perf_counter() - t, time.process_time() - cpu
             every = ev.n_evaluations * ev.n_points
@@ -72,13 +74,14 @@ def main(argv=None):
     ap.add_argument("--ga", nargs=2, type=int, metavar=("POPSIZE", "MAXITER"),
                     help="run the robust optimisation instead (module docstring)")
     ap.add_argument("--screen", nargs="+", type=int, default=[4], help="with --ga: screening values K")
+    ap.add_argument("--seed", type=int, default=1, help="with --ga: the optimiser's seed (the notebook's: 1)")
     ap.add_argument("--samples", type=int, default=200, help="in-process descents per path (ratio)")
     ap.add_argument("--mc", type=int, default=10000, help="Monte Carlo descents on the executor")
     ap.add_argument("--workers", type=int, default=2, help="worker processes of the Monte Carlo")
     args = ap.parse_args(argv)
     print(f"load average {os.getloadavg()[0]:.2f} (2 cores)")
     if args.ga:
-        robust_ga(*args.ga, args.screen, args.workers)
+        robust_ga(*args.ga, args.screen, args.workers, args.seed)
         return
     u = rb.Uncertainty()
     s = u.sample(args.samples, seed=7)

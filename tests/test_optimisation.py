@@ -88,4 +88,7 @@ def test_screening_the_robust_trials_keeps_the_optimiser_s_answer_and_runs_fewer
     np.testing.assert_array_equal(h3[:, :4], h0[:, :4])          # the same trials, in the same order
     screened = h3[:, -1] == 0
     assert screened.any() and np.all(h3[screened, 4] <= h0[screened, 4])   # a lower bound of the exact J
+    members = len(h0) // 4                     # the initial population, then 3 generations
+    assert not screened[:members].any()        # the initial population has no parents: run in full
+    assert screened[members:2 * members].any()  # the first generation is screened against it
     np.testing.assert_array_equal(h3[~screened, 4], h0[~screened, 4])      # the others exact

@@ -106,7 +106,7 @@ class _CompiledRates:
         return self.kernel.rates(self.kind, s)[0]
 
 
-def _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio, fall=None) -> dict:
+def _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio, fall=None, stowed=None) -> dict:
     """The stowed phase (``fall``: :func:`.six_dof_phases.deployment`'s) and the C integration of the
     deployed phases: the segments of :func:`.six_dof_phases.finish` and the descent's end (landed,
     diverged reason, flare and spin-up times, the end state, the rate evaluations, the
@@ -116,12 +116,14 @@ def _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_rati
     from .six_dof_phases import deployment
 
     kernel = lib.kernel(m_auto)
-    segments, t, landed, n_rhs, axial, s = deployment(design, sc, m_auto, rtol, fall)
+    from .six_dof_stowed import StowedPhase
+    segments, t, landed, n_rhs, axial, s, diverged = deployment(design, sc, m_auto, rtol, fall,
+                                                                 stowed or StowedPhase(), max_tilt_deg)
     arrays = (parameters(m_auto), m_auto.x_sec, tip_weights(m_auto), _polar_data(m_auto.rotor.polar))
     cfg = config(sc, flap, rtol, max_tilt_deg, spin_up_inflow_ratio, t)
-    flare_t = spin_t = diverged = None
+    flare_t = spin_t = None
     s_end = s
-    if not landed:
+    if not landed and diverged is None:
         kernel.set_model(*arrays, cfg)
         r = kernel.descent(s, t)
         n_rhs += r["n_rhs"]
@@ -152,12 +154,12 @@ def _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_rati
 
 
 def compiled_descent(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio,
-                     wall) -> DescentResult:
+                     wall, stowed=None) -> DescentResult:
     """The descent of :mod:`.six_dof_descent` with the deployed phases in C (module docstring);
     NativeUnavailable if the kernel cannot be built here."""
     from .six_dof_phases import finish
 
-    d = _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio)
+    d = _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio, None, stowed)
     return finish(design, sc, d["segments"], d["axial"], m_auto, output_dt, d["landed"], d["flare_t"], d["s_end"],
                   d["diverged"], max_tilt_deg,
                   dict(flap=flap, n_rhs_evaluations=d["n_rhs"], spin_up_end_time_s=d["spin_t"],
@@ -165,14 +167,15 @@ def compiled_descent(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, sp
                   wall)
 
 
-def compiled_landing(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio) -> dict:
+def compiled_landing(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio,
+                     stowed=None) -> dict:
     """The landing fields of :func:`autorotation.simulation.landing.rotor_landing` from the
     integration of :func:`compiled_descent`, all in C (the stowed fall too:
     :func:`autorotation.native.descent.stowed`, the compiled translation-only descent's first phase,
     RK45 where the table's path has scipy's DOP853, both at rtol) and without its table
     (:func:`.six_dof_phases.landing_of`: the end state and the largest tilt on the table's grid)."""
-    from ..native.descent import stowed
+    from ..native.descent import stowed as stowed_fall
     from .six_dof_phases import landing_of
 
-    d = _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio, stowed)
+    d = _integrate(design, sc, m_auto, rtol, max_tilt_deg, flap, spin_up_inflow_ratio, stowed_fall, stowed)
     return landing_of(d["segments"], m_auto, output_dt, d["landed"], d["diverged"])

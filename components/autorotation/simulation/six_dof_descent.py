@@ -51,6 +51,7 @@ from .gust_response import response_fields
 from .scenario import Design, Scenario
 from .six_dof import SixDofModel, with_flap_states
 from .six_dof_phases import deployment, finish, tilt_deg
+from .six_dof_stowed import StowedPhase
 
 TILT_LIMIT_DEG = 15.0
 SPIN_UP_INFLOW_RATIO = 0.2
@@ -105,7 +106,8 @@ def _models(design, scenario, max_tilt_deg, hub, flap, backend, model_kw):
 
 def six_dof_landing(design: Design, scenario: Scenario, rtol: float, output_dt: float, backend: str,
                     max_tilt_deg: float = TILT_LIMIT_DEG, hub: HubFlap = HubFlap(), flap: str = "quasi-steady",
-                    spin_up_inflow_ratio: float = SPIN_UP_INFLOW_RATIO, **model_kw) -> dict | None:
+                    spin_up_inflow_ratio: float = SPIN_UP_INFLOW_RATIO, stowed: StowedPhase = StowedPhase(),
+                    **model_kw) -> dict | None:
     """The landing fields of :func:`autorotation.simulation.landing.rotor_landing` by the compiled
     kernel without the table (:func:`.six_dof_compiled.compiled_landing`: the same numbers as
     :func:`simulate_six_dof_descent`'s summary with the same arguments); None where the compiled
@@ -117,7 +119,8 @@ def six_dof_landing(design: Design, scenario: Scenario, rtol: float, output_dt: 
     from ..native.library import NativeUnavailable
     from .six_dof_compiled import compiled_landing
     try:
-        return compiled_landing(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio)
+        return compiled_landing(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio,
+                                stowed)
     except NativeUnavailable as e:
         if backend == "native":
             raise
@@ -130,7 +133,7 @@ def simulate_six_dof_descent(design: Design = Design(), scenario: Scenario = Sce
                              max_tilt_deg: float = TILT_LIMIT_DEG, hub: HubFlap = HubFlap(),
                              flap: str = "quasi-steady", progress=None,
                              spin_up_inflow_ratio: float = SPIN_UP_INFLOW_RATIO, backend: str = "numpy",
-                             **model_kw) -> DescentResult:
+                             stowed: StowedPhase = StowedPhase(), **model_kw) -> DescentResult:
     """The descent of the module docstring; ``progress``: optional callable (t, base height) at
     each rate evaluation (the CLI's progress bar); ``spin_up_inflow_ratio``: v / (Omega R) at which the
     blades start to flap (module docstring); ``hub``, ``flap`` and ``model_kw`` (e.g.
@@ -138,7 +141,9 @@ def simulate_six_dof_descent(design: Design = Design(), scenario: Scenario = Sce
     (m, m/s, rad, rad/s).  ``backend``: ``"numpy"`` (default: scipy DOP853 on the numpy model),
     ``"native"`` (the compiled kernel, :mod:`.six_dof_compiled`: the same model's casadi-generated C,
     Dormand-Prince 5(4)) or ``"auto"`` (the compiled kernel where it can be built, else numpy with a
-    one-line warning of the reason); ``progress`` is called on the numpy path only."""
+    one-line warning of the reason); ``progress`` is called on the numpy path only; ``stowed``: the
+    stowed phase's attitude model and separation attitude (:class:`.six_dof_stowed.StowedPhase`,
+    default the free stowed body from upright at rest)."""
     wall = time.perf_counter()
     sc, m_auto, m_flare, backend = _models(design, scenario, max_tilt_deg, hub, flap, backend, model_kw)
     if backend != "numpy":
@@ -146,14 +151,15 @@ def simulate_six_dof_descent(design: Design = Design(), scenario: Scenario = Sce
         from .six_dof_compiled import compiled_descent
         try:
             return compiled_descent(design, sc, m_auto, rtol, output_dt, max_tilt_deg, flap, spin_up_inflow_ratio,
-                                    wall)
+                                    wall, stowed)
         except NativeUnavailable as e:
             if backend == "native":
                 raise
             _warn_numpy(e)
     R = design.radius_m
     # segments: [kind "3" stowed / "6", sol, t0, t1, theta, the 6-DOF's rates, grid start, end row]
-    segments, t, landed, n_rhs, axial, s = deployment(design, sc, m_auto, rtol)
+    segments, t, landed, n_rhs, axial, s, diverged = deployment(design, sc, m_auto, rtol, stowed=stowed,
+                                                                 max_tilt_deg=max_tilt_deg)
 
     def ground(t, s):
         return float(m_auto.base_height(s))
@@ -176,7 +182,7 @@ def simulate_six_dof_descent(design: Design = Design(), scenario: Scenario = Sce
     flare.terminal, flare.direction = True, -1
 
     model, cur_flap, theta = m_auto, "rigid", design.theta_rad
-    flare_t, diverged, reason, spin_t = None, None, None, None
+    flare_t, reason, spin_t = None, None, None
     if spun_up(t, s) >= 0.0:
         cur_flap, spin_t = flap, t
         s = with_flap_states(model, s)

@@ -14,6 +14,7 @@ from ..physics.structure import summary_fields
 from .descent import DescentResult, output_times, summarise
 from .model import DescentModel
 from .six_dof import SixDofModel
+from .six_dof_stowed import StowedPhase, needs_free_phase, stowed_free_fall
 
 FD_STEP_S = 1e-3   # central differences of the dense output for a_v and a_ang (numpy path)
 
@@ -57,29 +58,48 @@ class _FallEnds:
         self.nfev = int(fall["n_rhs"])
 
 
-def deployment(design, sc, m_auto: SixDofModel, rtol, fall=None):
-    """The stowed phase to the deployment (none if t_deploy = 0): (segments with its "3" segment,
+def deployment(design, sc, m_auto: SixDofModel, rtol, fall=None, stowed: StowedPhase = StowedPhase(),
+               max_tilt_deg=90.0):
+    """The stowed phase to the deployment (none if t_deploy = 0): (segments with its stowed segment,
     the deployment time, landed already, rate evaluations, the translation-only model, the 6-DOF
-    14-state at the deployment: upright, no rates, the rotor at rest or as it was).  ``fall``: None
-    (scipy DOP853 on the numpy model, with its dense output for the table) or a function
-    (design, scenario, rtol) -> the fall's end (:func:`autorotation.native.descent.stowed`: its
-    segment has no dense output, for the landing without a table)."""
+    14-state at the deployment, None or the divergence reason: the tilt at the deployment beyond
+    ``max_tilt_deg``).  The stowed segment is the translation-only fall (kind "3": upright, no
+    rates) where that is exact or ``stowed.attitude`` is "upright", else the free stowed body of
+    :mod:`.six_dof_stowed` (kind "s", numpy DOP853 on both paths: the compiled stowed fall,
+    ar_descent_stowed, is the translation-only model's).  ``fall``: None (scipy DOP853 on the numpy
+    model, with its dense output for the table) or a function (design, scenario, rtol) -> the
+    fall's end (:func:`autorotation.native.descent.stowed`: its segment has no dense output, for the
+    landing without a table); the rotor at rest or as it was."""
     z_cg = m_auto.mass.cg_above_base_m
     segments, t, landed, n_rhs = [], 0.0, False, 0
     h, v, om, x, y, vx, vy = sc.h0_m, sc.v0_m_s, 0.0, 0.0, 0.0, sc.vx0_m_s, sc.vy0_m_s
     axial = m_auto.axial
-    if sc.t_deploy_s > 0:
-        if fall is None:
-            axial, sol, landed = _stowed_phase(design, sc, rtol)
-        else:
-            r = fall(design, sc, rtol)
-            sol, landed = _FallEnds([h, v, om, x, y, vx, vy], r), r["landed"]
-        n_rhs += sol.nfev
-        segments.append(["3", sol, 0.0, float(sol.t[-1]), design.theta_rad, None, 0.0, True])
+    free = stowed.attitude == "free" and needs_free_phase(sc, stowed.quaternion, stowed.body_rates_rad_s)
+    if sc.t_deploy_s > 0 and free:
+        sol, landed, rhs = stowed_free_fall(m_auto, sc, rtol, stowed.quaternion, stowed.body_rates_rad_s,
+                                            stowed.folded_drag_area_m2)
+        n_rhs += rhs.n
+        segments.append(["s", sol, 0.0, float(sol.t[-1]), design.theta_rad, rhs, 0.0, True])
         t = float(sol.t[-1])
-        h, v, om, x, y, vx, vy = sol.y[:, -1]
-    s = np.array([x, y, h + z_cg, vx, vy, -v, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, max(om, 0.0)])
-    return segments, t, landed, n_rhs, axial, s
+        s = sol.y[:, -1].copy()
+        s[13] = 0.0
+    else:
+        if sc.t_deploy_s > 0:
+            if fall is None:
+                axial, sol, landed = _stowed_phase(design, sc, rtol)
+            else:
+                r = fall(design, sc, rtol)
+                sol, landed = _FallEnds([h, v, om, x, y, vx, vy], r), r["landed"]
+            n_rhs += sol.nfev
+            segments.append(["3", sol, 0.0, float(sol.t[-1]), design.theta_rad, None, 0.0, True])
+            t = float(sol.t[-1])
+            h, v, om, x, y, vx, vy = sol.y[:, -1]
+        s = np.array([x, y, h + z_cg, vx, vy, -v, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, max(om, 0.0)])
+    tilt0 = float(tilt_deg(*s[6:10]))
+    diverged = None
+    if not landed and tilt0 >= max_tilt_deg:
+        diverged = f"tilt {tilt0:.1f} deg at the deployment, beyond the {max_tilt_deg:g} deg limit"
+    return segments, t, landed, n_rhs, axial, s, diverged
 
 
 def finish(design, sc, segments, axial, m_auto, output_dt, landed, flare_t, s_end, diverged, max_tilt_deg,
@@ -141,13 +161,13 @@ def landing_of(segments, m6: SixDofModel, output_dt, landed, diverged) -> dict:
     table's, operation for operation."""
     tilt = 0.0
     for kind, sol, t0, t1, th, rhs, grid0, end_row in segments:
-        if kind == "6":
+        if kind != "3":
             ts, ys = _states(kind, sol, t0, t1, output_dt, grid0, end_row)
             tilt = max(tilt, float(np.max(tilt_deg(*ys[6:10]))) if ts.size else tilt)
     kind, sol, t_end = segments[-1][0], segments[-1][1], float(segments[-1][3])   # the last row: its end
     e = _upright(*sol.y[:, -1]) if kind == "3" else sol.y[:, -1]   # "3": landed in the stowed fall
     C33 = 1.0 - 2.0 * (e[7] ** 2 + e[8] ** 2)
-    h = 0.0 if landed else float(e[2] - C33 * m6.mass.cg_above_base_m if kind == "6" else e[2])
+    h = 0.0 if landed else float(e[2] - C33 * m6.mass.cg_above_base_m if kind != "3" else e[2])
     vxy = math.hypot(float(e[3]), float(e[4]))
     nan = math.nan
     out = dict(attitude_diverged=diverged is not None, max_tilt_deg=tilt)
@@ -168,7 +188,7 @@ def _table(segments, axial: DescentModel, m6: SixDofModel, output_dt, landed):
     for kind, sol, t0, t1, th, rhs, grid0, end_row in segments:
         dep = kind == "6"
         ts, ys, av, aang = _rows(kind, sol, t0, t1, output_dt, rhs, grid0, end_row)
-        six = kind == "6"
+        six = kind != "3"   # "s": the free stowed body, a 6-DOF state with the rotor stowed
         cols["t"].append(ts)
         cols["s"].append(ys[:14])
         cols["theta"].append(np.full_like(ts, th))

@@ -176,6 +176,10 @@ def cmd_descent(a):
     if a.dof != 6 and (gust or turb or seed is not None):
         flag = "--gust" if gust else "--turbulence" if turb else "--seed"
         raise UsageError(f"{flag} needs --dof 6: gusts and turbulence act on the 6-DOF model only")
+    attitude = [f for f, k in (("--max-tilt", "max_tilt"), ("--stowed", "stowed"),
+                               ("--folded-drag-area", "folded_drag_area")) if getattr(a, k, None) is not None]
+    if a.dof != 6 and attitude:
+        raise UsageError(f"{attitude[0]} needs --dof 6: the attitude is the 6-DOF model's")
     if a.dof == 6:
         from .cli_six_dof import run_descent  # the 6-DOF descent's checks, progress bar and warning
         return run_descent(a, design, sc)
@@ -408,8 +412,9 @@ def register_descent(sub):
     d.add_argument("--dof", type=int, choices=(3, 6), default=3,
                    help="3: translation only, the rotor disk held horizontal (default); 6: the rigid "
                         "stage with its flapping rotor after deployment (numpy, slow; docs/cli.md)")
-    from .cli_six_dof import add_disturbance_options
+    from .cli_six_dof import add_attitude_options, add_disturbance_options
 
+    add_attitude_options(d)
     add_disturbance_options(d)
     _add_output_options(d)
     d.set_defaults(func=cmd_descent)

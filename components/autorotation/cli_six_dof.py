@@ -2,7 +2,8 @@
 kernel where it can be built, else numpy): the options the 6-DOF model does not take (refused in
 one line), the gust and turbulence options (``--gust``, ``--gust-shape``, ``--turbulence``,
 ``--seed``; docs/gusts.md; numpy only), a progress bar (tqdm, on a terminal, numpy path) and the
-one-line warning when the attitude leaves the model's range."""
+one-line warning when the attitude leaves the model's range; the attitude options (``--max-tilt``,
+``--stowed``, ``--folded-drag-area``: :mod:`autorotation.simulation.six_dof_stowed`)."""
 from __future__ import annotations
 
 import argparse
@@ -10,6 +11,7 @@ import sys
 from dataclasses import replace
 
 from .cli_output import UsageError, check_result, print_summary, warn, write_outputs
+from .simulation.six_dof_descent import TILT_LIMIT_DEG
 
 UNSUPPORTED = (  # (flag, attribute, is it set)
     ("--inflow (other than paper)", "inflow", lambda v: v != "paper"),
@@ -44,6 +46,36 @@ def add_disturbance_options(p):
                         "15 / 30 / 45 kt below 1000 ft, exceedance 1e-2 / 1e-3 / 1e-5 above 2000 ft)")
     g.add_argument("--seed", type=int, default=None, metavar="N",
                    help="the turbulence's random seed, an integer >= 0 (default 0)")
+
+
+def add_attitude_options(p):
+    """The attitude options of ``descent`` (with ``--dof 6`` only; docs/stability.md)."""
+    g = p.add_argument_group("attitude (with --dof 6; docs/stability.md)")
+    g.add_argument("--max-tilt", type=float, default=None, metavar="DEG",
+                   help=f"stop the descent (attitude_diverged) when the tilt from the vertical reaches DEG, "
+                        f"in (0, 90) (default {TILT_LIMIT_DEG:g}: the small-angle range of the flapping, "
+                        "inflow and stage models; beyond it the numbers are outside the model)")
+    g.add_argument("--stowed", choices=("free", "upright"), default=None,
+                   help="the stowed fall before deployment: free (default: the stage a free rigid body "
+                        "with its aerodynamics) or upright (translation only, the attitude held)")
+    g.add_argument("--folded-drag-area", type=float, default=None, metavar="M2",
+                   help="the folded rotor's drag area at the hub in the stowed fall, m^2 in [0, 10] "
+                        "(default 0, as the translation-only fall)")
+
+
+def stowed_phase(a):
+    """(StowedPhase, max_tilt_deg) of the attitude options; UsageError naming what was typed."""
+    import math
+
+    from .simulation.six_dof_stowed import StowedPhase
+
+    tilt = TILT_LIMIT_DEG if a.max_tilt is None else a.max_tilt
+    if not (math.isfinite(tilt) and 0.0 < tilt < 90.0):
+        raise UsageError(f"--max-tilt {a.max_tilt:g}: must lie in (0, 90) deg")
+    area = 0.0 if a.folded_drag_area is None else a.folded_drag_area
+    if not (math.isfinite(area) and 0.0 <= area <= 10.0):
+        raise UsageError(f"--folded-drag-area {a.folded_drag_area:g}: must lie in [0, 10] m^2")
+    return StowedPhase(a.stowed or "free", folded_drag_area_m2=area), tilt
 
 
 def parse_gust(text, shape="pulse"):
@@ -113,6 +145,7 @@ def run_descent(a, design, sc):
     from .simulation.six_dof_descent import simulate_six_dof_descent
 
     check_options(a)
+    stowed, max_tilt = stowed_phase(a)
     sc = replace(sc, dof=6)
     dist = disturbances(a, sc)
     from .native.library import find_compiler
@@ -123,7 +156,8 @@ def run_descent(a, design, sc):
     bar = _progress_bar(sc.h0_m) if numpy_path else None
     try:
         res = simulate_six_dof_descent(design, sc, rtol=a.rtol, progress=bar and bar.progress,
-                                       disturbances=dist, backend="numpy" if numpy_path else "auto")
+                                       disturbances=dist, backend="numpy" if numpy_path else "auto",
+                                       stowed=stowed, max_tilt_deg=max_tilt)
     finally:
         if bar:
             bar.close()

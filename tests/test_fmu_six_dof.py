@@ -47,11 +47,13 @@ def test_six_dof_cosim_in_wind_tilts_like_the_in_process_six_dof():
     stops up to H after the crossing; the Gauss-Seidel coupling's lag (inputs held over the step, a
     first-order error) shifts the crossing by O(H) (measured 0.013 s at H = 0.05 s, 0.003 s at
     0.01 s); rotor.fmu's flapped loads hold the blades rigid while V_c > 0.2 omega R, as the
-    in-process spin-up does (all of this 1.1 s)."""
+    in-process spin-up does (all of this 1.1 s).  The co-simulation's stowed fall is translation-only
+    (the attitude held upright): the in-process reference with ``StowedPhase("upright")``."""
     from autorotation.simulation.six_dof_descent import simulate_six_dof_descent
+    from autorotation.simulation.six_dof_stowed import StowedPhase
 
     sc = Scenario(h0_m=STILL.h0_m, dof=6, wind=WIND)
-    ref = simulate_six_dof_descent(Design(), sc, rtol=1e-5).summary
+    ref = simulate_six_dof_descent(Design(), sc, rtol=1e-5, stowed=StowedPhase("upright")).summary
     cosim = simulate_cosim(Design(), sc, fixed_step=H).summary
     assert ref["attitude_diverged"] and cosim["attitude_diverged"]
     assert cosim["touchdown_time_s"] is None and ref["touchdown_time_s"] is None

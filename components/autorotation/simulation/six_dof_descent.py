@@ -4,10 +4,13 @@ touchdown at h = 0 located as an event) through :class:`~.six_dof.SixDofModel` (
 
 Phases:
 
-1. **Stowed free fall** (0 .. t_deploy): :mod:`.six_dof` has no stowed rotor (its rotor is deployed
-   throughout), so this phase is the translation-only model's (``DescentModel.rates`` /
-   ``rates_3d`` with the rotor stowed), and the 6-DOF starts at deployment from its state: upright,
-   no body rates, the rotor at rest, the horizontal velocity the wind has given the stage.
+1. **Stowed free fall** (0 .. t_deploy): the stage with its folded rotor as a free rigid body
+   (:mod:`.six_dof_stowed`: the deployed model's rigid body and stage aerodynamics with the rotor
+   not turning, ``stowed=StowedPhase(...)``: the separation's attitude and rates, default upright
+   at rest), or the translation-only model's fall (``DescentModel.rates`` / ``rates_3d``, upright,
+   no rates) where that is exact (still air, no horizontal start velocity, upright) or with
+   ``StowedPhase("upright")``; the 6-DOF starts at deployment from its state, the rotor at rest.
+   A tilt at deployment beyond ``max_tilt_deg`` ends the descent there (``attitude_diverged``).
 2. **Spin-up with rigid blades**: at omega -> 0 the flap equation loses its centrifugal stiffness
    (nu^2 Omega^2 -> 0) and the quasi-steady flapping is singular; and while the inflow ratio
    v / (Omega R) is large the blades are stalled, outside the flapping's linear aerodynamics.  The
@@ -26,7 +29,7 @@ sin 15 deg differs from its angle by 1.2 %, cos 15 deg from 1 by 3.4 %), or when
 the model's range.
 
 **Gusts and turbulence** (``disturbances=`` of :class:`~.six_dof.SixDofModel`, docs/gusts.md): they
-act from deployment on (the stowed fall is the translation-only model's, in the steady wind), and
+act from deployment on (the stowed fall sees the steady wind only), and
 the summary then adds the response fields of :func:`.gust_response.response_fields` and
 ``disturbances`` (their descriptions).
 

@@ -1,5 +1,5 @@
 """The 6-DOF descent's shared parts (both engines of :mod:`.six_dof_descent`): the stowed phase
-(translation-only), the output table on the segments' dense outputs (the translation-only table's
+(translation-only, or the free stowed body of :mod:`.six_dof_stowed`), the output table on the segments' dense outputs (the translation-only table's
 columns at the 6-DOF's state, the attitude columns; :mod:`.six_dof_descent`'s docstring), the
 attitude and divergence summary fields, and the summary."""
 from __future__ import annotations

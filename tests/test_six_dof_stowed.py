@@ -83,3 +83,15 @@ def test_stowed_stage_in_cross_wind(model):
     assert float(tilt_deg(*e[6:10])) == pytest.approx(closed, abs=10.0) and float(tilt_deg(*e[6:10])) < 30.0
     with pytest.raises(ValueError, match="stowed attitude"):
         StowedPhase("tumbling")
+
+
+@pytest.mark.parametrize("args, msg", [(["--dof", "6", "--max-tilt", "95"], "--max-tilt 95"),
+                                       (["--dof", "6", "--folded-drag-area", "-1"], "--folded-drag-area -1"),
+                                       (["--stowed", "upright"], "--stowed needs --dof 6")])
+def test_cli_attitude_options_refused_in_one_line(capsys, args, msg):
+    from autorotation.cli import main
+
+    with pytest.raises(SystemExit) as e:
+        main(["descent", *args])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert e.value.code == 2 and len(err) == 1 and msg in err[0]

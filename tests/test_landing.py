@@ -40,7 +40,8 @@ def test_six_dof_footprint_is_seeded_and_reports_where_it_diverged():
 
 def test_six_dof_landing_without_table_is_the_descents_summary_on_any_threads():
     """The 6-DOF footprint's landings (simulation/six_dof_compiled.compiled_landing: no table, the
-    stowed fall in C) against the summary of the same descent with its table: deployed at the start
+    stowed fall in C where it is the translation-only one; here, in the
+    samples' wind, the free stowed body in numpy on both) against the summary of the same descent with its table: deployed at the start
     (no stowed fall), every field equal bit for bit; deployed after 1 s, the fall by RK45 in C
     against scipy's DOP853, both at rtol 1e-8: the diverged state within 1e-8 relative (measured
     5e-12 .. 5.5e-10).  The samples on 1 and on 2 threads: the same arrays bit for bit."""

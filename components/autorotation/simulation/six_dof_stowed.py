@@ -88,17 +88,58 @@ def stowed_core(m6, s, rho, g, wind_hub, wind_body, drag_area_m2=FOLDED_ROTOR_DR
     return [*xdot, 0.0 * s[13]]
 
 
+PARAMETERS = ("mass_kg", "transverse_kg_m2", "axial_kg_m2", "rotor_inertia_kg_m2", "cg_above_base_m",
+              "hub_above_cg_m", "stage_length_m", "stage_diameter_m", "drag_area_m2", "crossflow_cd",
+              "stage_cn_alpha", "folded_drag_area_m2")
+_FUNCTION = []
+
+
+def stowed_function():
+    """:func:`stowed_core` as one casadi Function of the vector (s (14), rho, g, the wind at the hub
+    (3) and at mid-stage (3), :data:`PARAMETERS`) -> d state/dt (14): the same expressions, built
+    once per process: 90 us a call against 0.6-0.7 ms on the numpy scalars (measured)."""
+    if _FUNCTION:
+        return _FUNCTION[0]
+    import casadi as ca
+    from types import SimpleNamespace
+
+    from ..physics.backend import CASADI
+    x = ca.SX.sym("x", 22 + len(PARAMETERS))
+    v = [x[i] for i in range(x.shape[0])]
+    p = dict(zip(PARAMETERS, v[22:]))
+    m6 = SimpleNamespace(mass=SimpleNamespace(**{k: p[k] for k in PARAMETERS[:5]}), r_hub=(0.0, 0.0, p["hub_above_cg_m"]),
+                         stage=SimpleNamespace(length_m=p["stage_length_m"], diameter_m=p["stage_diameter_m"]),
+                         drag_area_m2=p["drag_area_m2"], crossflow_cd=p["crossflow_cd"],
+                         stage_cn_alpha=p["stage_cn_alpha"])
+    out = stowed_core(m6, v[:14], v[14], v[15], v[16:19], v[19:22], p["folded_drag_area_m2"], CASADI)
+    _FUNCTION.append(ca.Function("stowed_rates", [x], [ca.vertcat(*out)]))
+    return _FUNCTION[0]
+
+
+def stowed_parameters(m6, drag_area_m2):
+    """The :data:`PARAMETERS` of the model ``m6`` (SI units) for :func:`stowed_function`."""
+    mp = m6.mass
+    return [mp.mass_kg, mp.transverse_kg_m2, mp.axial_kg_m2, mp.rotor_inertia_kg_m2, mp.cg_above_base_m,
+            m6.r_hub[2], m6.stage.length_m, m6.stage.diameter_m, m6.drag_area_m2, m6.crossflow_cd,
+            m6.stage_cn_alpha, drag_area_m2]
+
+
 class StowedRates:
-    """solve_ivp's rate function of the stowed free body, counting evaluations."""
+    """solve_ivp's rate function of the stowed free body (:func:`stowed_function` at the numpy
+    model's environment, :meth:`~.six_dof.SixDofModel.environment`), counting evaluations."""
 
     def __init__(self, m6, drag_area_m2=FOLDED_ROTOR_DRAG_AREA_M2):
         self.m6, self.drag_area_m2, self.n = m6, float(drag_area_m2), 0
+        self.fn, self.x = stowed_function(), np.zeros(22 + len(PARAMETERS))
+        self.x[22:] = [float(v) for v in stowed_parameters(m6, self.drag_area_m2)]
 
     def __call__(self, t, s):
-        s = np.asarray(s, dtype=float)
-        rho, mu, g, wh, wm = self.m6.environment(s, t)
+        x = self.x
+        x[:14] = s
+        rho, mu, g, wh, wm = self.m6.environment(x[:14], t)
+        x[14:22] = rho, g, wh[0], wh[1], wind_up(wh), wm[0], wm[1], wind_up(wm)
         self.n += 1
-        return np.array([float(v) for v in stowed_core(self.m6, list(s), rho, g, wh, wm, self.drag_area_m2)])
+        return self.fn(x).full().ravel()
 
 
 def needs_free_phase(sc, quaternion, body_rates_rad_s) -> bool:

@@ -19,7 +19,9 @@ tune: the tracking law's speed gain k_v against p95 (nominal everything).
 mpc: the MPC law (control/closed_loop/mpc.py) in the loop: its solve time per re-solve (CPU =
 process_time, and wall), p50/p99/max against its period, SQP iterations and failures, from the
 perfect-knowledge flight and a nominal Monte Carlo of --samples (default 20) samples; the touchdown
-statistics of both; the CPU time per sample and the projection to 10,000 samples on 2 workers.
+statistics of both; the CPU time per sample and the projection to 10,000 samples on 2 workers;
+with --mpc-compare, the same rows first for the settings before the real-time safeguards (no CPU
+budget, a re-solve every period), in the same run.
 The optimal flare the tracking law follows is solved once (still air, default settings).  One JSON
 line per row on stdout.
 """
@@ -51,6 +53,11 @@ def main(argv=None):
     ap.add_argument("--mpc-max-iter", type=int, default=None)
     ap.add_argument("--mpc-elements", type=int, default=None)
     ap.add_argument("--mpc-period", type=float, default=None)
+    ap.add_argument("--mpc-cpu-budget", type=float, default=None, help="s of CPU per solve (inf: none)")
+    ap.add_argument("--mpc-tube", type=float, nargs=2, default=None, metavar=("V_M_S", "H_M"),
+                    help="re-solve only outside the plan's tube (0 0: every period)")
+    ap.add_argument("--mpc-compare", action="store_true",
+                    help="also run the settings without budget or tube, in the same run")
     a = ap.parse_args(argv)
 
     from autorotation.control.closed_loop import actuator as act
@@ -116,17 +123,28 @@ def _adapt(ctrl, n, kw, simulate_closed_loop, dsp):
 
 
 def _mpc(a, sen, act, dsp, simulate_closed_loop):
+    tuning = {k: v for k, v in (("max_iter", a.mpc_max_iter), ("n_elements", a.mpc_elements),
+                                ("period_s", a.mpc_period), ("cpu_budget_s", a.mpc_cpu_budget))
+              if v is not None}
+    if a.mpc_tube is not None:
+        tuning.update(tube_v_m_s=a.mpc_tube[0], tube_h_m=a.mpc_tube[1])
+    if a.mpc_compare:
+        _mpc_rows(a, dict(tuning, cpu_budget_s=float("inf"), tube_v_m_s=0.0, tube_h_m=0.0), sen, act, dsp,
+                  simulate_closed_loop)
+    _mpc_rows(a, tuning, sen, act, dsp, simulate_closed_loop)
 
+
+def _mpc_rows(a, tuning, sen, act, dsp, simulate_closed_loop):
     from autorotation.control.closed_loop.mpc import MPC, solve_time_stats
 
-    tuning = {k: v for k, v in (("max_iter", a.mpc_max_iter), ("n_elements", a.mpc_elements),
-                                ("period_s", a.mpc_period)) if v is not None}
     t0 = time.perf_counter()
     c = MPC(**tuning)
     c.problem
     setup = time.perf_counter() - t0
     s = c.settings
     info = dict(period_s=s.period_s, n_elements=s.n_elements, degree=s.degree, max_iter=s.max_iter,
+                cpu_budget_s=s.cpu_budget_s if s.cpu_budget_s < float("inf") else None,
+                tube_v_m_s=s.tube_v_m_s, tube_h_m=s.tube_h_m,
                 setup_wall_s=round(setup, 2), cpu_model=_cpu_model(), cores=os.cpu_count())
     for label, n, kw in (("perfect (true state, ideal servo, no dispersion)", 1,
                           dict(sensors=sen.PERFECT, actuator=act.IDEAL, dispersion=dsp.NONE)),

@@ -56,3 +56,36 @@ def test_mpc_warm_start_gives_the_cold_solution(mpc_perfect):
     assert warm["tf"] == pytest.approx(cold["tf"], abs=1e-3)
     assert np.degrees(np.max(np.abs(warm["theta"] - cold["theta"]))) < 0.01
     assert warm["iterations"] <= iters
+
+
+def test_mpc_cpu_budget_stops_the_sqp_at_an_iteration_end(mpc_perfect):
+    """The CPU budget (casadi's iteration callback): with a zero budget the SQP from a state off
+    the plan stops at its first check (casadi calls it before every step) and reports failure (the law then keeps its previous
+    plan); with the default budget the same re-solve converges."""
+    pr = mpc_perfect[0].problem
+    t, X, _, _ = pr.unpack(pr.w_nominal)
+    nodes = np.hstack([pr.x0_nominal[:, None], X])
+    x1 = np.array([np.interp(0.2, t, row) for row in nodes]) + np.array([0.0, 0.3, 0.0, 0.0])
+    w0 = pr.shift(pr.w_nominal, pr.x0_nominal, 0.2)
+    budget = pr._budget.budget_s
+    try:
+        pr._budget.budget_s = 0.0
+        stopped = pr.solve(x1, w0, pr.lam_x_nominal, pr.lam_g_nominal)
+    finally:
+        pr._budget.budget_s = budget
+    full = pr.solve(x1, w0, pr.lam_x_nominal, pr.lam_g_nominal)
+    assert not stopped["success"] and stopped["status"] == "User_Requested_Stop"
+    assert full["success"] and stopped["iterations"] <= 1 < full["iterations"]
+
+
+def test_mpc_tube_solves_less_and_still_lands_within_the_replay(mpc_perfect):
+    """Re-solving only when the estimate leaves the plan's tube (narrowing with the height left):
+    with perfect knowledge fewer re-solves than every period, and the landing still within the
+    open-loop replay + 0.05 m/s."""
+    c, _ = mpc_perfect
+    tube = MPC(tube_v_m_s=0.3, tube_h_m=0.3)
+    tube._problem = c.problem     # the same problem and solver (the tube is the law's, not the solve's)
+    res = simulate_closed_loop(tube, n=1, sensors=sen.PERFECT, actuator=act.IDEAL, dispersion=dsp.NONE)
+    assert res.landed[0]
+    assert 0.0 <= res.touchdown_speed_m_s[0] <= REPLAY_TOUCHDOWN_M_S + 0.05
+    assert 1 <= solve_time_stats(tube.log)["solves"] < solve_time_stats(c.log)["solves"]

@@ -66,12 +66,22 @@ DEFAULT_DEGREE = 2
 DEFAULT_H_FREEZE_M = 0.5      # below it no re-solve: the plan is held (t_f -> 0 degenerates)
 DEFAULT_MAX_ITER = 5            # SQP iterations per re-solve: a bounded solve time (10 gave CPU p99 190-305 ms)
 QP_MAX_ITER = 100             # qrqp's active-set iterations per QP (a degenerate QP took 1.5 s)
+DEFAULT_CPU_BUDGET_S = 0.1    # CPU time after which the SQP stops at its next iteration's end
+DEFAULT_MAX_ITER_LS = 3       # line-search steps per SQP iteration (casadi's default)
+DEFAULT_TUBE_V_M_S = 0.0      # re-solve only when |v_est - v_plan| exceeds it (0: every period)
+DEFAULT_TUBE_H_M = 0.0        # ... or |h_est - h_plan| exceeds it
 
 
 @dataclass(frozen=True)
 class MPCSettings:
     """The MPC's tuning (SI units): re-solve period, mesh, freeze height, the SQP's iteration
-    budget and tolerances; ``k_v_deg_per_m_s``: the speed feedback on the plan between re-solves
+    budget and tolerances; ``cpu_budget_s``: the CPU time (process_time) after which the SQP
+    stops at the end of its current iteration (inf: none; a stopped solve is a failed one);
+    ``max_iter_ls``, ``qp_max_iter``: the line search's and qrqp's iteration caps;
+    ``tube_v_m_s``, ``tube_h_m``: a due re-solve is skipped while the estimate stays within the
+    plan's tube (|v_est - v_plan| and |h_est - h_plan| both within them times h_est / the trigger
+    height, a tube that narrows to the ground; 0: re-solve every period);
+    ``k_v_deg_per_m_s``: the speed feedback on the plan between re-solves
     (0: none); ``flare``: the optimal-flare problem's limits (:class:`FlareSettings`)."""
 
     period_s: float = DEFAULT_PERIOD_S
@@ -79,6 +89,11 @@ class MPCSettings:
     degree: int = DEFAULT_DEGREE
     h_freeze_m: float = DEFAULT_H_FREEZE_M
     max_iter: int = DEFAULT_MAX_ITER
+    cpu_budget_s: float = DEFAULT_CPU_BUDGET_S
+    max_iter_ls: int = DEFAULT_MAX_ITER_LS
+    qp_max_iter: int = QP_MAX_ITER
+    tube_v_m_s: float = DEFAULT_TUBE_V_M_S
+    tube_h_m: float = DEFAULT_TUBE_H_M
     k_v_deg_per_m_s: float = 1.0
     tol_pr: float = 1e-7
     tol_du: float = 1e-6
@@ -89,7 +104,12 @@ class MPCSettings:
             raise ValueError(f"period_s must lie in [0.005, 2] s, got {self.period_s!r}")
         if not (math.isfinite(self.h_freeze_m) and 0.0 <= self.h_freeze_m < self.flare.flare_height_m):
             raise ValueError(f"h_freeze_m must lie in [0, flare height), got {self.h_freeze_m!r}")
-        for name, lo, hi in (("n_elements", 2, 60), ("degree", 1, 5), ("max_iter", 1, 1000)):
+        for name in ("cpu_budget_s", "tube_v_m_s", "tube_h_m"):
+            x = getattr(self, name)
+            if not (isinstance(x, (int, float)) and not isinstance(x, bool) and x >= 0.0 and x == x):
+                raise ValueError(f"{name} must be a number >= 0 (inf: none), got {x!r}")
+        for name, lo, hi in (("n_elements", 2, 60), ("degree", 1, 5), ("max_iter", 1, 1000),
+                             ("max_iter_ls", 0, 100), ("qp_max_iter", 1, 10_000)):
             x = getattr(self, name)
             if isinstance(x, bool) or int(x) != x or not lo <= int(x) <= hi:
                 raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {x!r}")
@@ -119,16 +139,22 @@ class FlareMPCProblem:
             raise ValueError("the MPC supports the paper inflow model (v_i explicit) only")
         self.u_max = st.rate_limit_rad_s
         self.p_tail = np.array([st.regularisation, self.u_max])
-        key = (id(nlp), settings.max_iter, settings.tol_pr, settings.tol_du)
+        key = (id(nlp), settings.max_iter, settings.tol_pr, settings.tol_du, settings.cpu_budget_s,
+               settings.max_iter_ls, settings.qp_max_iter)
         if key not in _SOLVERS:
+            budget = _CPUBudget(float(settings.cpu_budget_s), nlp.nlp)
             opts = dict(qpsol="qrqp", qpsol_options=dict(print_iter=False, print_header=False,
-                                                          error_on_fail=False, max_iter=QP_MAX_ITER),
+                                                          error_on_fail=False,
+                                                          max_iter=int(settings.qp_max_iter)),
+                        max_iter_ls=int(settings.max_iter_ls),
                         print_time=False, print_header=False, print_iteration=False, print_status=False,
                         max_iter=int(settings.max_iter), tol_pr=float(settings.tol_pr),
                         tol_du=float(settings.tol_du), error_on_fail=False,
                         show_eval_warnings=False)   # NaN probes of the line search (SQP backs off)
-            _SOLVERS[key] = ca.nlpsol("flare_mpc", "sqpmethod", nlp.nlp, opts)
-        self.solver = _SOLVERS[key]
+            if math.isfinite(budget.budget_s):
+                opts["iteration_callback"] = budget
+            _SOLVERS[key] = (ca.nlpsol("flare_mpc", "sqpmethod", nlp.nlp, opts), budget)
+        self.solver, self._budget = _SOLVERS[key]
         # the nominal solution (the first guess of every sample): from ``guess``, an optimal flare
         # on any mesh interpolated onto this one, or solved here (IPOPT) on this mesh; then
         # converged by this solver from the nominal start
@@ -152,7 +178,7 @@ class FlareMPCProblem:
         if not sol["success"]:
             raise RuntimeError(f"the MPC's nominal flare did not converge ({sol['status']})")
         self.w_nominal, self.lam_x_nominal, self.lam_g_nominal = w, lam_x, lam_g
-        self.nominal_plan = dict(t=sol["t"], theta=sol["theta"], v=sol["v"])
+        self.nominal_plan = dict(t=sol["t"], theta=sol["theta"], v=sol["v"], h=sol["h"])
         self.nominal_touchdown_m_s = float(w[nlp.iX][nlp.n_x * (nlp.n_col - 1) + 1] * nlp.scale[1])
 
     def unpack(self, w):
@@ -191,6 +217,7 @@ class FlareMPCProblem:
         if lam_x0 is not None:
             args.update(lam_x0=lam_x0, lam_g0=lam_g0)
         c0, t0 = time.process_time(), time.perf_counter()
+        self._budget.start = c0
         sol = self.solver(**args)
         cpu, wall = time.process_time() - c0, time.perf_counter() - t0
         stats = self.solver.stats()
@@ -201,6 +228,7 @@ class FlareMPCProblem:
         return dict(w=w if finite else args["x0"], lam_x=np.asarray(sol["lam_x"], dtype=float).ravel(),
                     lam_g=np.asarray(sol["lam_g"], dtype=float).ravel(), t=t,
                     theta=np.concatenate([[x0[3]], X[3]]), v=np.concatenate([[x0[1]], X[1]]),
+                    h=np.concatenate([[x0[0]], X[0]]),
                     success=ok, finite=finite, tf=tf,
                     iterations=int(stats.get("iter_count", 0)), status=str(stats.get("return_status")),
                     cpu_s=cpu, wall_s=wall)
@@ -244,7 +272,7 @@ class MPC:
                     lam_x=np.repeat(pr.lam_x_nominal[None, :], n, axis=0),
                     lam_g=np.repeat(pr.lam_g_nominal[None, :], n, axis=0),
                     held=np.zeros(n, dtype=bool), plan_t=np.tile(np.arange(n_nodes, dtype=float), (n, 1)),
-                    plan_v=np.zeros((n, n_nodes)), plan_theta=np.full((n, n_nodes), self.p["theta_design"]))
+                    plan_v=np.zeros((n, n_nodes)), plan_h=np.zeros((n, n_nodes)), plan_theta=np.full((n, n_nodes), self.p["theta_design"]))
 
     def command(self, state, est, p, xp=np):
         pr, s = self.problem, self.settings
@@ -256,6 +284,15 @@ class MPC:
         # no re-solve once held, nor for a climbing stage (v >= 0 is a bound of the problem)
         due = fired & ~held & (v > 0.0) & (t - state["t_try"] >= s.period_s - 1e-9)
         st = {k: (a.copy() if isinstance(a, np.ndarray) else a) for k, a in state.items()}
+        if s.tube_v_m_s > 0.0 or s.tube_h_m > 0.0:
+            # within the plan's tube: no re-solve this period (the first solve is always made)
+            # the tube narrows in proportion to the height left (a re-solve every period at the ground)
+            age, f = t - st["t_solve"], np.clip(h / st["trigger"], 0.0, 1.0)
+            inside = ((np.abs(v - interp_rows(age, st["plan_t"], st["plan_v"])) <= s.tube_v_m_s * f)
+                      & (np.abs(h - interp_rows(age, st["plan_t"], st["plan_h"])) <= s.tube_h_m * f))
+            skip = due & ~first & inside
+            st["t_try"][skip] = t
+            due = due & ~skip
         for i in np.flatnonzero(due):
             x0 = np.array([h[i], v[i], w[i], st["cmd"][i]])
             if first[i]:
@@ -271,6 +308,7 @@ class MPC:
                 sol = dict(pr.nominal_plan, w=pr.w_nominal, lam_x=pr.lam_x_nominal, lam_g=pr.lam_g_nominal)
             st["w"][i], st["lam_x"][i], st["lam_g"][i] = sol["w"], sol["lam_x"], sol["lam_g"]
             st["plan_t"][i], st["plan_theta"][i], st["plan_v"][i] = sol["t"], sol["theta"], sol["v"]
+            st["plan_h"][i] = sol["h"]
             st["x0"][i], st["t_solve"][i] = x0, t
         tau = t + dt - st["t_solve"]
         k_v = math.radians(s.k_v_deg_per_m_s)
@@ -279,6 +317,46 @@ class MPC:
         planned = np.where(fired, plan, p["theta_design"])
         st["cmd"], st["fired"], st["held"] = planned, fired, held
         return planned, st
+
+
+class _CPUBudget:
+    """The solve's CPU budget: a casadi iteration callback (called with the iterate before every
+    SQP step) that returns 1, casadi's request to stop, once the process's CPU
+    time since :attr:`start` exceeds ``budget_s``.  The bound is thus the budget plus one
+    iteration (a QP and its line search), not a hard deadline."""
+
+    def __new__(cls, budget_s, nlp):
+        import casadi as ca
+
+        class Budget(ca.Callback):
+            def __init__(self):
+                ca.Callback.__init__(self)
+                self.budget_s, self.start = budget_s, math.inf
+                x, g, p = (nlp[k] for k in ("x", "g", "p"))
+                self._sp = dict(f=ca.Sparsity.dense(1), x=ca.Sparsity.dense(x.numel()),
+                                lam_x=ca.Sparsity.dense(x.numel()), g=ca.Sparsity.dense(g.numel()),
+                                lam_g=ca.Sparsity.dense(g.numel()), lam_p=ca.Sparsity.dense(p.numel()))
+                self.construct("mpc_cpu_budget", {})
+
+            def get_n_in(self):
+                return ca.nlpsol_n_out()
+
+            def get_n_out(self):
+                return 1
+
+            def get_name_in(self, i):
+                return ca.nlpsol_out(i)
+
+            def get_name_out(self, i):
+                return "stop"
+
+            def get_sparsity_in(self, i):
+                return self._sp.get(ca.nlpsol_out(i), ca.Sparsity(0, 0))
+
+            def eval(self, arg):
+                return [1 if time.process_time() - self.start > self.budget_s else 0]
+
+        return Budget()
 
 
 def interp_rows(x, xs, ys):

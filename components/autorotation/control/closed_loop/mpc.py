@@ -45,6 +45,14 @@ limit cannot be met) keeps the previous plan on its own clock (the nominal plan 
 solve) and is retried one period later; :attr:`MPC.log` counts them.  (Taking the last
 iterate instead flew one sample of four into the ground at 16 m/s.)
 
+Real-time safeguards (a bounded solve, the standard real-time-iteration fallback): a CPU budget
+per solve (``cpu_budget_s``, 0.1 s = half the period): casadi's iteration callback stops the SQP
+at its next step once the budget is spent, and the stopped solve is a failed one (the previous
+plan is kept); the bound is the budget plus one SQP step.  Optionally (``tube_v_m_s``,
+``tube_h_m``, off by default: on 10 nominal samples every tube tried cost touchdown p95) a due
+re-solve is skipped while the estimate stays in a tube about the plan that narrows in
+proportion to the height left.
+
 The model the MPC holds is the nominal one (the design's mass, the standard day, the scenario's
 inflow model); the samples' dispersions are what its feedback must absorb.
 """

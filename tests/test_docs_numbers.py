@@ -19,6 +19,7 @@ oblique.md, whose figures come from their build_tools scripts rather than from d
 from __future__ import annotations
 
 import json
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -148,12 +149,15 @@ CLAIMS = [
           lambda: (number("ga_optimisation", "our optimum from 3000 m at dtheta +0 deg"),), "GA optimum"),
     Claim("docs/highlights.md", r"the paper's table 1 design gives ([\d.]+) m/s in our model",
           lambda: (number("ga_optimisation", "touchdown speed of table 1's design"),), "table 1's touchdown"),
-    Claim("docs/highlights.md", r"finds N_b 7, R ([\d.]+) m, c ([\d.]+) m,\s+theta (-[\d.]+) deg at [\d.]+ m/s "
-          r"\(([\d.]+) m/s worst case",
-          lambda: (number("ga_optimisation", "structural-mass GA optimum R [m]"),
+    Claim("docs/highlights.md", r"finds N_b (\d), R ([\d.]+) m, c ([\d.]+) m,\s+theta (-[\d.]+) deg at [\d.]+ m/s "
+          r"\(([\d.]+) m/s worst case; seed 2: the same design, J \+([\d.]+) %",
+          lambda: (number("ga_optimisation", "structural-mass GA optimum N_b"),
+                   number("ga_optimisation", "structural-mass GA optimum R [m]"),
                    number("ga_optimisation", "structural-mass GA optimum c [m]"),
                    number("ga_optimisation", "structural-mass GA optimum theta [deg]"),
-                   number("ga_optimisation", "structural-mass GA optimum: objective J")), "structural GA optimum"),
+                   number("ga_optimisation", "structural-mass GA optimum: objective J"),
+                   note("ga_optimisation", "structural-mass GA optimum: objective J", r"seed 2: \+([\d.]+) %")),
+          "structural GA optimum"),
     # the inflow band of the two optima
     Claim("README.md", r"the GA design lands at ([\d.]+)-([\d.]+) m/s, the robust optimum at ([\d.]+)-([\d.]+) m/s",
           lambda: (*number("inflow_validation", "touchdown speed band over the validated inflow models, GA design"),
@@ -209,6 +213,148 @@ CLAIMS = [
           lambda: (lambda v: (v[-2], v[-1]))(
               number("wind_drift", "GA optimum (paper table 1): touchdown speed across (horizontal, over the ground) at "
                                    "0, 2, 4, 6, 8, 10, 12 m/s (power law)")), "horizontal touchdown speeds"),
+]
+
+
+# the 6-DOF stability study (studies/stability.ipynb; docs/results/stability.json)
+ST = lambda q, i=None: number("stability", q, i)
+T2 = lambda q: math.log(2.0) / ST(q, 0)                                      # time to double [s]
+ZETA = lambda q: -ST(q, 0) / math.hypot(ST(q, 0), ST(q, 1))                  # damping ratio
+LAM = "least-damped mode, Re / Im of lambda"
+BAL = "ballast at the base on the stability boundary"
+TRIM = "on the ballast boundary: descent speed, tip Mach number"
+STABLE_POINTS = lambda m: number("stability", f"map {m}: stable points with tip Mach <= 0.8, most negative max Re", 0)
+GUST = "table 1 as designed, 1-cosine 2 m/s from 270 deg: max tilt, max |q|, blade-strike margin"
+GUST_UP = "table 1 as designed, 1-cosine 2 m/s up: max tilt, max |q|, blade-strike margin"
+TURB = "table 1 as designed, Dryden moderate, seed 1: max tilt, max |q|, blade-strike margin"
+MS = "most stable: 60 kg ballast, K_beta 500 N m/rad, "
+MS_GUST, MS_UP, MS_TURB = (MS + d + ": max tilt, max |q|, blade-strike margin"
+                           for d in ("1-cosine 2 m/s from 270 deg", "1-cosine 2 m/s up", "Dryden moderate, seed 1"))
+TO15 = lambda q: note("stability", q, r"15 deg at ([\d.]+) s")
+LANDING = "landing from the hand-over: drift translation-only / 6-DOF"
+ACROSS = "horizontal touchdown speed translation-only / 6-DOF"
+
+
+def _design_row(name):
+    """lambda, its imaginary part, damping ratio, time to double, the ballast boundary, its
+    descent speed and tip Mach number of one design of stability.md's "Which designs" table."""
+    return lambda: (ST(f"{name}: {LAM}", 0), ST(f"{name}: {LAM}", 1), ZETA(f"{name}: {LAM}"), T2(f"{name}: {LAM}"),
+                    ST(f"{name}: {BAL}"), ST(f"{name} {TRIM}", 0), ST(f"{name} {TRIM}", 1))
+
+
+# (page, the table row's or sentence's pattern, ..., the quantity)
+ROW = r"\| \*\*unstable\*\* \| drift / pendulum \| \+([\d.]+) \+- ([\d.]+)i \| (-[\d.]+) \| ([\d.]+) s \| ([\d.]+) kg "
+CLAIMS += [
+    Claim("docs/stability.md", r"\| table 1 \(the paper's GA optimum\) \| thesis " + ROW +
+          r"\(then [\d.]+ kg descending at ([\d.]+) m/s, [\d.]+ rad/s, tip Mach ([\d.]+)\) \|",
+          _design_row("table 1 (paper's GA optimum)"), "table 1's modes, ballast boundary and its trim"),
+    Claim("docs/stability.md", r"\| our GA optimum \(N_b 5, R 2\.597 m, c 0\.1498 m, theta -2\.808 deg\) \| thesis " + ROW +
+          r"\(then [\d.]+ kg at ([\d.]+) m/s, tip Mach ([\d.]+)\) \|", _design_row("our GA optimum"),
+          "our GA optimum's modes, ballast boundary and its trim"),
+    Claim("docs/stability.md", r"\| robust optimum \(5, 2\.946 m, 0\.2748 m, -3\.203 deg\) \| structural " + ROW +
+          r"\(then [\d.]+ kg at ([\d.]+) m/s, tip Mach ([\d.]+)\) \|", _design_row("robust optimum"),
+          "the robust optimum's modes, ballast boundary and its trim"),
+    Claim("docs/stability.md", r"\| structural optimum \(7, 2\.967 m, 0\.190 m, -2\.803 deg\) \| structural \| "
+          r"\*\*unstable\*\* \| drift / pendulum \| \+([\d.]+) \+- ([\d.]+)i \| (-[\d.]+) \| ([\d.]+) s \| none up to 300 kg \|",
+          lambda: (ST(f"structural optimum: {LAM}", 0), ST(f"structural optimum: {LAM}", 1),
+                   ZETA(f"structural optimum: {LAM}"), T2(f"structural optimum: {LAM}")), "the structural optimum's modes"),
+    Claim("docs/stability.md", r"\| table 1 \(the paper's GA optimum; thesis masses\) \| \(none\) \| [^|]+\| drift / pendulum "
+          r"divergence, lambda = \+([\d.]+) \+- ([\d.]+)i \| ([\d.]+) s \|",
+          lambda: (ST(f"table 1 (paper's GA optimum): {LAM}", 0), ST(f"table 1 (paper's GA optimum): {LAM}", 1),
+                   T2(f"table 1 (paper's GA optimum): {LAM}")), "first answers: table 1 (the CLI's figures)"),
+    Claim("docs/stability.md", r"neutral at ([\d.]+) kg \(period", lambda: (ST(f"table 1 (paper's GA optimum): {BAL}"),),
+          "table 1's ballast boundary"),
+    Claim("docs/stability.md", r"\(8\.52 m/s\s+as designed, ([\d.]+) m/s at the ([\d.]+) kg boundary, [\d.]+ m/s at 60 kg\) "
+          r"and with it the rotor speed\s+and the blade tip Mach number \(([\d.]+) as designed, ([\d.]+) at the boundary",
+          lambda: (ST(f"table 1 (paper's GA optimum) {TRIM}", 0), ST(f"table 1 (paper's GA optimum): {BAL}"),
+                   note("stability", f"table 1 (paper's GA optimum) {TRIM}", r"tip Mach ([\d.]+)"),
+                   ST(f"table 1 (paper's GA optimum) {TRIM}", 1)), "the price of the ballast"),
+    Claim("docs/stability.md", r"of\s+the stable points, (\d+) of the ballast x K_beta map, (\d+) of N_b x ballast, (\d+) of "
+          r"theta x ballast, (\d+)\s+of ballast x C_N_alpha, (\d+) of ballast x hub height, (\d+) of delta_3 x ballast and "
+          r"(\d+) of R x ballast lie\s+inside it",
+          lambda: tuple(STABLE_POINTS(m) for m in ("ballast_x_spring", "nb_x_ballast", "theta_x_ballast", "ballast_x_cn_alpha",
+                                                   "ballast_x_hub", "delta3_x_ballast", "radius_x_ballast")),
+          "stable points inside the tip-Mach range, per map"),
+    Claim("docs/stability.md", r"the most stable point of the ballast x K_beta map inside the model's tip-Mach range "
+          r"\((\d+) stable points\) is 60 kg with 500 N m/rad \((-[\d.]+) \+-",
+          lambda: (STABLE_POINTS("ballast_x_spring"),
+                   number("stability", "map ballast_x_spring: stable points with tip Mach <= 0.8, most negative max Re", 1)),
+          "the most stable point of the ballast x K_beta map"),
+    Claim("docs/stability.md", r"trim tilts \(([\d.]+)e-3 deg at 100 m, ([\d.]+)e-3 deg at 20 m\)[^.]*\. The weak pendulum "
+          r"oscillation that remains once the divergence is gone changes by up\s+to ([\d.]+) \(100 m\) and ([\d.]+) 1/s \(20 m\)",
+          lambda: (1e3 * note("stability", "power-law wind 10 m/s at 10 m, trim at 100 m: max change of max Re over the "
+                                            "ballast x hub map", r"tilt ([\d.e+-]+) deg"),
+                   1e3 * note("stability", "power-law wind 10 m/s at 10 m, trim at 20 m: max change of max Re over the "
+                                            "ballast x hub map", r"tilt ([\d.e+-]+) deg"),
+                   ST("power-law wind 10 m/s at 10 m, trim at 100 m: max change of max Re over the ballast x hub map"),
+                   ST("power-law wind 10 m/s at 10 m, trim at 20 m: max change of max Re over the ballast x hub map")),
+          "the frozen power-law wind: trim tilt, change of max Re"),
+    Claim("docs/stability.md", r"tips table 1 as designed to\s+15 deg in ([\d.]+) s and moderate Dryden turbulence \(seed 1\) in "
+          r"([\d.]+) s;[^;]*takes the same gust with ([\d.]+) deg of tilt and lands upright,\s+and in the turbulence tilts to "
+          r"([\d.]+) deg by the ground; a vertical gust tilts neither\. The blade-strike\s+margin stays above ([\d.]+) deg",
+          lambda: (TO15(GUST), TO15(TURB), ST(MS_GUST, 0), ST(MS_TURB, 0),
+                   min(ST(q, 2) for q in (GUST, GUST_UP, TURB, MS_GUST, MS_UP, MS_TURB))), "gust responses"),
+    Claim("docs/stability.md", r"handed over at 140 s \([\d.]+ m, 2524 m east\) to the stable K_beta 3000 N m/rad, "
+          r"theta \+2 deg configuration, the 6-DOF stage lands (\d+) m east at "
+          r"([\d.]+) m/s across and\s+[\d.]+ m/s down \(max tilt ([\d.]+) deg\), the translation-only one (\d+) m east at "
+          r"([\d.]+) m/s across",
+          lambda: (ST(LANDING, 1), ST(ACROSS, 1),
+                   note("stability", ACROSS, r"max tilt ([\d.]+) deg"), ST(LANDING, 0), ST(ACROSS, 0)),
+          "the hand-over landing"),
+    Claim("docs/stability.md", r"doubling in ([\d.]+)-([\d.]+) s \(with the radial drag in the blade elements",
+          lambda: (lambda t: (min(t), max(t)))([T2(f"{d}: {LAM}") for d in ("table 1 (paper's GA optimum)", "our GA optimum",
+                                                                              "robust optimum", "structural optimum")]),
+          "the designs' doubling times"),
+    Claim("docs/stability.md", r"or (\d+) kg without a spring \(our GA optimum (\d+) kg,\s+the robust optimum (\d+) kg",
+          lambda: (ST(f"table 1 (paper's GA optimum): {BAL}"), ST(f"our GA optimum: {BAL}"), ST(f"robust optimum: {BAL}")),
+          "the answer's ballasts"),
+    # gusts.md's table of the merged model (the same runs)
+    *[Claim("docs/gusts.md", r"\| " + cfg + r" \| " + dist + r" \| ([\d.]+) \| " + to15 +
+            r" \| [\d.]+ / ([\d.]+) \| [^|]+\| [^|]+\| [^|]+\| ([\d.]+) \|",
+            (lambda q: lambda: tuple(ST(q)))(q), f"gust table: {q}")
+      for cfg, dist, to15, q in (
+          (r"GA \(table 1\)", "2 m/s from 270", r"[\d.]+", GUST),
+          (r"GA \(table 1\)", "2 m/s up", r"not in the window \(25 s\)", GUST_UP),
+          (r"GA \(table 1\)", "moderate turbulence, seed 1", r"[\d.]+", TURB),
+          (r"GA \+ 60 kg ballast, K_beta 500 N m/rad", "2 m/s from 270", r"not reached \([\d.]+ s, ground\)", MS_GUST),
+          (r"GA \+ 60 kg ballast, K_beta 500 N m/rad", "2 m/s up", r"not reached \([\d.]+ s, ground\)", MS_UP),
+          (r"GA \+ 60 kg ballast, K_beta 500 N m/rad", "moderate turbulence, seed 1", r"not reached \([\d.]+ s, ground\)",
+           MS_TURB))],
+    Claim("docs/gusts.md", r"\| GA \(table 1\) \| 2 m/s from 270 \| [\d.]+ \| ([\d.]+) \|[^\n]*\n\| GA \(table 1\) \| 2 m/s up "
+          r"\|[^\n]*\n\| GA \(table 1\) \| moderate turbulence, seed 1 \| [\d.]+ \| ([\d.]+) \|",
+          lambda: (TO15(GUST), TO15(TURB)), "gust table: times to 15 deg"),
+    Claim("docs/gusts.md", r"The horizontal gust tips the GA design over in ([\d.]+) s \(its divergence \+([\d.]+) 1/s\), "
+          r"turbulence in\s+([\d.]+) s;",
+          lambda: (TO15(GUST), ST(f"table 1 (paper's GA optimum): {LAM}", 0), TO15(TURB)), "gust times, divergence"),
+    Claim("docs/gusts.md", r"model's tip-Mach range, 60 kg at the base with K_beta 500 N m/rad \((-[\d.]+) \+- ",
+          lambda: (number("stability", "map ballast_x_spring: stable points with tip Mach <= 0.8, most negative max Re", 1),),
+          "the most stable point's max Re"),
+    # closed_loop.md's notebook table (docs/results/closed_loop_flare.json)
+    *[Claim("docs/closed_loop.md", r"\| " + law + r" \| ([\d.]+) / \*?\*?([\d.]+)\*?\*? / ([\d.]+), ([\d.]+) \| [\d.]+ / "
+            r"\*?\*?([\d.]+)\*?\*? / ([\d.]+), ([\d.]+) \| ([\d.]+) / ([\d.]+) / ([\d.]+) \|",
+            (lambda k: lambda: (*number("closed_loop_flare", f"{k}: touchdown p50, p95, p99"),
+                                number("closed_loop_flare", f"{k}: peak g p99, P(v > 3 m/s), P(g > limit)", 0),
+                                *number("closed_loop_flare", f"{k}, inflow model drawn: touchdown p95, p99, g p99"),
+                                *(note("closed_loop_flare", f"{k}, inflow model drawn: touchdown p95, p99, g p99",
+                                       m + r" ([\d.]+)") for m in ("paper", "momentum", "johnson"))))(k),
+            f"closed-loop Monte Carlo: {k}")
+      for law, k in (("tracking", "tracking"), ("decel", "decel"), (r"\*\*adaptive\*\*", "adaptive"))],
+    Claim("docs/closed_loop.md", r"the adaptive law meets issue 28's target: p95 ([\d.]+) m/s \(tracking\s+([\d.]+) m/s\), "
+          r"p99 ([\d.]+) m/s, p99 peak g ([\d.]+) under the 2\.24 g limit[^(]*\(tracking\s+[\d.]+ %\)\. It is also the best "
+          r"law of the nominal set \(p95 ([\d.]+) against the tracking law's ([\d.]+) m/s\),\s+at a slightly higher peak g "
+          r"\(p99 ([\d.]+) against ([\d.]+)\)",
+          lambda: (*number("closed_loop_flare", "adaptive, inflow model drawn: touchdown p95, p99, g p99")[:1],
+                   number("closed_loop_flare", "tracking, inflow model drawn: touchdown p95, p99, g p99", 0),
+                   *number("closed_loop_flare", "adaptive, inflow model drawn: touchdown p95, p99, g p99")[1:],
+                   number("closed_loop_flare", "adaptive: touchdown p50, p95, p99", 1),
+                   number("closed_loop_flare", "tracking: touchdown p50, p95, p99", 1),
+                   number("closed_loop_flare", "adaptive: peak g p99, P(v > 3 m/s), P(g > limit)", 0),
+                   number("closed_loop_flare", "tracking: peak g p99, P(v > 3 m/s), P(g > limit)", 0)),
+          "the adaptive law against the target"),
+    *[Claim("docs/closed_loop.md", r"\| " + k + r" \| [\d.]+ / [\d.]+ / [\d.]+ / [\d.]+ / [\d.]+ \| ([\d.]+) \| ([\d.]+) \|",
+            (lambda k: lambda: (number("closed_loop_flare", f"{k}: largest sensor grade with p95 <= 1 m/s", 0),
+                                number("closed_loop_flare", f"{k}: largest sensor grade with p95 <= 2 m/s", 0)))(k),
+            f"sensor grades: {k}") for k in ("tracking", "adaptive")],
 ]
 
 

@@ -358,6 +358,76 @@ CLAIMS += [
 ]
 
 
+# docs/structure.md: docs/results/blade_structure.json (no report numbers: its fields by path)
+def blade(*path):
+    """The field of docs/results/blade_structure.json at ``path`` (keys and list indices)."""
+    v = json.loads((RESULTS / "blade_structure.json").read_text())
+    for k in path:
+        v = v[k]
+    return v
+
+
+def margins(*path) -> dict:
+    return {c["name"]: c["margin"] for c in blade(*path, "structure_checks")}
+
+
+def scan_row(lamina: str, foam: str, t_mm: int) -> dict:
+    rows = [r for r in blade("scan", "scan") if r["spar_lamina"] == lamina and r["core_foam"] == foam
+            and abs(r["spar_thickness_m"] - t_mm * 1e-3) < 1e-9]
+    assert len(rows) == 1, (lamina, foam, t_mm, len(rows))
+    return rows[0]
+
+
+OLD = ("scan", "old_section")
+CLAIMS += [
+    Claim("docs/structure.md", r"Same mass as before \(([\d.]+) kg of blades, ([\d.]+) m/s, a_max ([\d.]+) m/s\^2, "
+          r"Omega_max ([\d.]+) rad/s\)",
+          lambda: (blade(*OLD, "blade_mass_kg"), blade(*OLD, "touchdown_speed_m_s"), blade(*OLD, "max_decel_m_s2"),
+                   blade(*OLD, "omega_max_rad_s")), "issue 18's optimum under the checks: its descent"),
+    Claim("docs/structure.md", r"\| face_compression \| deployment \| (-[\d.]+) \|\s+\| root_tension \| autorotation \| "
+          r"\+([\d.]+) \|\s+\| face_wrinkling \| deployment \| \*\*(-[\d.]+)\*\* \|\s+\| skin_shear \| deployment \| "
+          r"\+([\d.]+) \|\s+\| chordwise_cg \| section \| (-[\d.]+) \(CG at 0\.48 c\) \|\s+\| tip_deflection \| "
+          r"deployment \| \*\*(-[\d.]+)\*\* \([^)]*\) \|\s+\| flap_frequency \| autorotation \| \+([\d.]+) \|\s+"
+          r"\| torsion_frequency \| autorotation \| \+([\d.]+) \|",
+          lambda: tuple(margins(*OLD)[k] for k in ("face_compression", "root_tension", "face_wrinkling", "skin_shear",
+                                                   "chordwise_cg", "tip_deflection", "flap_frequency", "torsion_frequency")),
+          "issue 18's optimum under the checks: the margins"),
+    *[Claim("docs/structure.md", r"\| \*?\*?" + name + r"\*?\*? \| \*?\*?" + foam_txt + r" WF\*?\*? \| \*?\*?" + str(t)
+            + r"\*?\*? \| \*?\*?([\d.]+)\*?\*? \| \*?\*?([\d.]+)\*?\*? \| \*?\*?" + r"[a-z_]+",
+            (lambda la, fo, t: lambda: (scan_row(la, fo, t)["chord_m"], scan_row(la, fo, t)["blade_mass_kg"]))(lamina, foam, t),
+            f"scan row {lamina} {foam} {t} mm")
+      for name, lamina, foam_txt, foam, t in (
+          ("E-glass", "e_glass", "51", "51WF", 3), ("E-glass", "e_glass", "71", "71WF", 4), ("carbon", "carbon", "51", "51WF", 2),
+          ("carbon", "carbon", "51", "51WF", 4), ("carbon", "carbon", "71", "71WF", 3), ("carbon", "carbon", "71", "71WF", 4),
+          ("carbon", "carbon", "71", "71WF", 6), ("carbon", "carbon", "110", "110WF", 3), ("carbon", "carbon", "110", "110WF", 4))],
+    Claim("docs/structure.md", r"the heavier rotor lands at ([\d.]+) m/s \(not [\d.]+\), its deployment peak falls to "
+          r"([\d.]+) m/s\^2,\s+and every check passes \(smallest margins: chordwise_cg \+([\d.]+), set by the slug; "
+          r"face_wrinkling \+([\d.]+);\s+web_shear \+([\d.]+); tip_deflection \+([\d.]+)\)",
+          lambda: (blade("scan", "lightest_descent", "touchdown_speed_m_s"), blade("scan", "lightest_descent", "max_decel_m_s2"),
+                   *(margins("scan", "lightest_descent")[k] for k in ("chordwise_cg", "face_wrinkling", "web_shear",
+                                                                      "tip_deflection"))),
+          "the lightest feasible section's own descent"),
+    Claim("docs/structure.md", r"Its optimum: \*\*N_b (\d), R ([\d.]+) m, c ([\d.]+) m, theta (-[\d.]+) deg\*\*, J\s+"
+          r"([\d.]+) m/s, ([\d.]+) m/s from 3000 m \(rtol 1e-5\), every check passing; the binding one is face wrinkling\s+"
+          r"\(\+([\d.]+)\)\.\s+\*\*Rotor mass\*\*: blades ([\d.]+) kg \+ mechanism ([\d.]+) kg = ([\d.]+) kg; the thesis "
+          r"model at the\s+same N_b and R gives ([\d.]+) \+",
+          lambda: (*blade("ga", "x"), blade("ga", "J"), blade("ga", "touchdown_speed_m_s"), blade("ga", "checks", "face_wrinkling"),
+                   blade("ga", "blade_mass_kg"), blade("ga", "mechanism_mass_kg"),
+                   blade("ga", "blade_mass_kg") + blade("ga", "mechanism_mass_kg"), blade("ga", "thesis_blade_mass_kg")),
+          "the structural GA's quick optimum"),
+    Claim("docs/structure.md", r"agrees: N_b (\d), R ([\d.]+) m, c ([\d.]+) m, theta\s+(-[\d.]+) deg, J ([\d.]+) m/s "
+          r"\(seed 2: the same design, J \+([\d.]+) %\), ([\d.]+) kg total with ([\d.]+) kg of blades",
+          lambda: (number("ga_optimisation", "structural-mass GA optimum N_b"),
+                   number("ga_optimisation", "structural-mass GA optimum R [m]"),
+                   number("ga_optimisation", "structural-mass GA optimum c [m]"),
+                   number("ga_optimisation", "structural-mass GA optimum theta [deg]"),
+                   number("ga_optimisation", "structural-mass GA optimum: objective J"),
+                   note("ga_optimisation", "structural-mass GA optimum: objective J", r"seed 2: \+([\d.]+) %"),
+                   *number("ga_optimisation", "structural-mass GA optimum: total mass / blade mass")),
+          "the ga_optimisation notebook's structural optimum"),
+]
+
+
 def decimals(printed: str) -> int:
     return len(printed.split(".")[1]) if "." in printed else 0
 

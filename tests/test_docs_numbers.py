@@ -428,6 +428,19 @@ CLAIMS += [
 ]
 
 
+# docs/oblique.md: the GA design's descent in the 1/7 power-law wind of 10 m/s (docs/results/wind_drift.json)
+CLAIMS += [
+    Claim("docs/oblique.md", r"power-law wind of 10 m/s at 10 m: ([\d.]+) s, [\d.]+ m/s down and ([\d.]+) m/s across at touchdown",
+          lambda: (number("wind_drift", "GA optimum (paper table 1): time in the air at 0, 2, 4, 6, 8, 10, 12 m/s (power law)", 5),
+                   number("wind_drift", "GA optimum (paper table 1): touchdown speed across (horizontal, over the ground) at "
+                                        "0, 2, 4, 6, 8, 10, 12 m/s (power law)", 5)),
+          "the descent in the power-law wind with the radial drag"),
+    Claim("docs/oblique.md", r"as in still air:\s+[\d.]+ s instead of ([\d.]+) s\)",
+          lambda: (number("wind_drift", "GA optimum (paper table 1): time in the air at 0, 2, 4, 6, 8, 10, 12 m/s "
+                                              "(power law)", 0)), "still-air time in the air (the second figure)"),
+]
+
+
 def decimals(printed: str) -> int:
     return len(printed.split(".")[1]) if "." in printed else 0
 

@@ -11,10 +11,14 @@ on its page fails too: a claim is edited with its page, never dropped silently. 
 only (no simulation): the figures come from the committed full-size runs.
 
 docs/wind.md's RocketPy table is checked against the RocketPy run itself
-(tests/test_wind_rocketpy.py).  Not mapped yet: the benchmark tables (docs/speed.md, fmi_benchmarks.md,
-the cost tables of inflow.md and wind.md: measurements of one run on a shared machine, dated
-beside them) and the prose of docs/stability.md, gusts.md, structure.md, closed_loop.md and
-oblique.md, whose figures come from their build_tools scripts rather than from docs/results.
+(tests/test_wind_rocketpy.py).  docs/stability.md, gusts.md, structure.md, closed_loop.md and
+oblique.md quote stability.json, blade_structure.json, closed_loop_flare.json, ga_optimisation.json
+and wind_drift.json (mapped below); their other figures are a command's output: a paragraph whose
+figures were "re-run for this page" names its command, and closed_loop.md's benchmark tables name
+their build_tools command (:func:`test_rerun_figures_name_their_command`,
+:func:`test_script_tables_name_their_command`).  Not mapped: the benchmark tables (docs/speed.md,
+fmi_benchmarks.md, the cost tables of inflow.md and wind.md: measurements of one run on a shared
+machine, dated beside them).
 """
 from __future__ import annotations
 
@@ -480,6 +484,45 @@ def test_the_retired_figures_are_gone():
     """The figures a referee found wrong (issue 29's list) are quoted nowhere any more."""
     pages = {p: p.read_text() for p in [ROOT / "README.md", *(ROOT / "docs").glob("*.md")]}
     for wrong in ("-2.850 deg", "5073 m (toolchain notes)", "0.66 g, the deployment peak", "14.14 rad/s2",
-                  "the studies (docs/studies.md) use these numbers", "17.9 m/s at 12 m/s", "246.6 s"):
+                  "the studies (docs/studies.md) use these numbers", "17.9 m/s at 12 m/s", "246.6 s",
+                  # the 6-DOF pages' figures from before the radial drag in the blade elements
+                  "+0.2352", "73.65 kg", "69.42 kg", "0.23525", "+0.2398", "+0.3631", "**9.05 s**",
+                  "1720.6 m instead of 1565.8 m"):
         hits = [p.name for p, t in pages.items() if wrong in " ".join(t.split())]
         assert not hits, f"{wrong!r} is still quoted in {hits}"
+
+
+# Figures with no results file: a paragraph that says its figures were "re-run for this page" names
+# the command that produces them; closed_loop.md's benchmark tables name their build_tools command.
+RERUN_PAGES = ("docs/stability.md", "docs/gusts.md", "docs/oblique.md")
+COMMAND = re.compile(r"`(autorotation [a-z-]+|python |\.venv/bin/python |MapEvaluator|boundary\()")
+SCRIPT_TABLES = [  # (page, the words before the table, the command the same paragraph names)
+    ("docs/closed_loop.md", "**Monte Carlo, nominal sensors, servo and dispersions** (10,000 samples",
+     "benchmark_closed_loop.py speed --samples 10000"),
+    ("docs/closed_loop.md", "**The error budget of the tracking law, one source at a time**",
+     "benchmark_closed_loop.py sources --samples 1000"),
+    ("docs/closed_loop.md", "**Sensor grade** (every sensor error x G", "benchmark_closed_loop.py grade"),
+    ("docs/closed_loop.md", "**The tracking gain**", "benchmark_closed_loop.py tune --samples 500"),
+    ("docs/closed_loop.md", "**Results** (", "benchmark_closed_loop.py mpc --samples 100"),
+]
+
+
+def _paragraphs(doc: str) -> list[str]:
+    return [" ".join(p.split()) for p in re.split(r"\n\s*\n", (ROOT / doc).read_text())]
+
+
+def test_rerun_figures_name_their_command():
+    """Every paragraph of the 6-DOF pages whose figures were re-run rather than read from a results
+    file names the command (CLI or function) that produced them."""
+    marked = [(doc, p) for doc in RERUN_PAGES for p in _paragraphs(doc) if "re-run for this page" in p]
+    assert len(marked) >= 6, f"only {len(marked)} re-run paragraphs: the marks were edited away"
+    for doc, p in marked:
+        assert COMMAND.search(p), f"{doc}: a re-run paragraph names no command: {p[:120]!r}"
+
+
+@pytest.mark.parametrize("doc,anchor,command", SCRIPT_TABLES, ids=[t[2] for t in SCRIPT_TABLES])
+def test_script_tables_name_their_command(doc, anchor, command):
+    """A benchmark table with no results file names the build_tools command of its figures."""
+    hits = [p for p in _paragraphs(doc) if p.startswith(anchor)]
+    assert len(hits) == 1, f"{doc}: {len(hits)} paragraphs open with {anchor!r}"
+    assert command in hits[0], f"{doc}: the paragraph {anchor!r} does not name {command!r}"

@@ -49,7 +49,8 @@ Real-time safeguards (a bounded solve, the standard real-time-iteration fallback
 per solve (``cpu_budget_s``, 0.1 s = half the period): casadi's iteration callback stops the SQP
 at its next step once the budget is spent, and the stopped solve is a failed one (the previous
 plan is kept); the bound is the budget plus one SQP step.  Optionally (``tube_v_m_s``,
-``tube_h_m``, off by default: on 10 nominal samples every tube tried cost touchdown p95) a due
+``tube_h_m``, off by default: it halves the solves, but small runs disagree on its touchdown
+cost and it raises the share of failed solves; docs/closed_loop.md, "Real-time safeguards") a due
 re-solve is skipped while the estimate stays in a tube about the plan that narrows in
 proportion to the height left.
 

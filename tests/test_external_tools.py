@@ -441,19 +441,21 @@ OMS_C_SCRIPT = textwrap.dedent("""
     assert lib.oms_importFile(sys.argv[2].encode(), ctypes.byref(cref)) == 0, "oms_importFile failed"
     model = cref.value
     sysname = model + b"." + model  # the SSD's System is named like the model
-    assert lib.oms_instantiate(model) == 0, "oms_instantiate failed"
-    assert lib.oms_initialize(model) == 0, "oms_initialize failed"
     val, flag = d(), b()
     def real(v):
         assert lib.oms_getReal(sysname + b"." + v, ctypes.byref(val)) == 0, v
         return val.value
-    t = 0.0
-    while t < 400.0:
-        t += 5.0
-        assert lib.oms_stepUntil(model, d(t)) == 0, f"oms_stepUntil({t}) failed"
-        assert lib.oms_getBoolean(sysname + b".body.touched_down", ctypes.byref(flag)) == 0
-        if flag.value:
-            break
+    def step_to_touchdown(t_end, dt):   # communication points every dt until body.touched_down or t_end
+        t = 0.0
+        while t < t_end:
+            t += dt
+            assert lib.oms_stepUntil(model, d(t)) == 0, f"oms_stepUntil({t}) failed"
+            assert lib.oms_getBoolean(sysname + b".body.touched_down", ctypes.byref(flag)) == 0
+            if flag.value:
+                break
+    assert lib.oms_instantiate(model) == 0, "oms_instantiate failed"
+    assert lib.oms_initialize(model) == 0, "oms_initialize failed"
+    step_to_touchdown(400.0, 5.0)
     out = dict(landed=bool(flag.value), touchdown_time_s=real(b"body.touchdown_time"),
                touchdown_speed_m_s=real(b"body.touchdown_speed"), h0=real(b"body.h0"),
                t_deploy=real(b"rotor.t_deploy"), mass_factor=real(b"body.mass_factor"))
@@ -961,18 +963,9 @@ OMS_CLOSED_LOOP_SCRIPT = OMS_C_SCRIPT.split("assert lib.oms_instantiate")[0] + t
         assert ok == 0, name
     assert lib.oms_instantiate(model) == 0, "oms_instantiate failed"
     assert lib.oms_initialize(model) == 0, "oms_initialize failed"
-    val, flag = d(), b()
-    t = 0.0
-    while t < 30.0:
-        t += 0.5
-        assert lib.oms_stepUntil(model, d(t)) == 0, f"oms_stepUntil({t}) failed"
-        assert lib.oms_getBoolean(sysname + b".body.touched_down", ctypes.byref(flag)) == 0
-        if flag.value:
-            break
-    out = dict(landed=bool(flag.value))
-    for key, var in (("touchdown_speed_m_s", b"body.touchdown_speed"), ("touchdown_time_s", b"body.touchdown_time")):
-        assert lib.oms_getReal(sysname + b"." + var, ctypes.byref(val)) == 0, var
-        out[key] = val.value
+    step_to_touchdown(30.0, 0.5)
+    out = dict(landed=bool(flag.value), touchdown_speed_m_s=real(b"body.touchdown_speed"),
+               touchdown_time_s=real(b"body.touchdown_time"))
     lib.oms_terminate(model)
     lib.oms_delete(model)
     print("RESULT", json.dumps(out), flush=True)
